@@ -1,0 +1,129 @@
+//! Design results as plain data: what a pole placement, an observer design or a state-feedback
+//! design returns. The algorithms live in `pole_placement/`, `observer.rs` and friends; the
+//! runtime crate consumes these through one checked conversion.
+
+use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
+use nalgebra::{Complex, DMatrix};
+use serde::{Deserialize, Serialize};
+
+/// A model in either time domain, for designs that accept both.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "domain", rename_all = "snake_case")]
+pub enum Model {
+    /// Continuous time.
+    Continuous(ContinuousStateSpace),
+    /// Discrete time, with its sample time.
+    Discrete(DiscreteStateSpace),
+}
+
+impl Model {
+    /// State matrix A.
+    pub fn a(&self) -> &DMatrix<f64> {
+        match self {
+            Model::Continuous(s) => s.a(),
+            Model::Discrete(s) => s.a(),
+        }
+    }
+    /// Input matrix B.
+    pub fn b(&self) -> &DMatrix<f64> {
+        match self {
+            Model::Continuous(s) => s.b(),
+            Model::Discrete(s) => s.b(),
+        }
+    }
+    /// Output matrix C.
+    pub fn c(&self) -> &DMatrix<f64> {
+        match self {
+            Model::Continuous(s) => s.c(),
+            Model::Discrete(s) => s.c(),
+        }
+    }
+    /// Feed-through D.
+    pub fn d(&self) -> &DMatrix<f64> {
+        match self {
+            Model::Continuous(s) => s.d(),
+            Model::Discrete(s) => s.d(),
+        }
+    }
+    /// True for discrete-time models.
+    pub fn is_discrete(&self) -> bool {
+        matches!(self, Model::Discrete(_))
+    }
+}
+
+/// Which observer equations the gain is meant for. An enum, never a bool.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObserverForm {
+    /// `x̂[k+1] = Ad x̂[k] + Bd u[k] + L (y[k] − C x̂[k] − D u[k])`; error dynamics `Ad − L C`.
+    /// In continuous time this is the only form: `dx̂/dt = A x̂ + B u + L (y − C x̂ − D u)`.
+    Predictor,
+    /// `x̄ = Ad x̂[k−1] + Bd u[k−1]`, `x̂[k] = x̄ + M (y[k] − C x̄ − D u[k])`; error dynamics
+    /// `(I − M C) Ad`, poles placed on the pair `(Ad, C Ad)`. Discrete time only.
+    Current,
+}
+
+/// Pole-placement algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum PlacementMethod {
+    /// Robust where it applies, Schur when a multiplicity exceeds rank(B); single input uses a
+    /// numerically stable method (not Ackermann).
+    #[default]
+    Auto,
+    /// Eigenstructure assignment minimizing the eigenvector condition number (KNV / Tits–Yang).
+    Robust,
+    /// Varga's Schur method: repeated poles beyond rank(B), partial placement.
+    Schur,
+    /// Ackermann's formula: single input only, numerically poor, kept as a test oracle.
+    Ackermann,
+}
+
+/// What a pole placement achieved, next to the gain. A status, not an error.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlacementReport {
+    /// The poles asked for, in the order given.
+    pub requested: Vec<Complex<f64>>,
+    /// Eigenvalues of the closed loop, matched pairwise to `requested` (same index).
+    pub achieved: Vec<Complex<f64>>,
+    /// Largest `|achieved − requested| / max(1, |requested|)` over the matched pairs.
+    pub max_relative_pole_error: f64,
+    /// Condition number κ₂(X) of the closed-loop eigenvector matrix (robustness; 1 is ideal).
+    pub eigenvector_condition: f64,
+    /// Frobenius norm of the gain.
+    pub gain_norm: f64,
+    /// Iterations spent by an iterative method (0 for direct methods).
+    pub iterations: usize,
+    /// The method actually used (Auto resolved).
+    pub method: PlacementMethod,
+    /// Human-readable warnings: not converged within the bound, ill-conditioned result, unstable
+    /// requested observer poles, ...
+    pub warnings: Vec<String>,
+}
+
+/// A state-feedback gain `K` for `u = −K x` (closed loop `A − B K`), with the model it was designed on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StateFeedbackDesign {
+    /// The gain K (inputs x states).
+    #[serde(with = "crate::serde_rows::matrix")]
+    pub gain: DMatrix<f64>,
+    /// The model (with its operating point, if any).
+    pub model: Model,
+    /// How well the poles were placed.
+    pub report: PlacementReport,
+}
+
+/// An observer gain with its form and model: `L` (states x outputs) for the predictor form, `M`
+/// for the current form.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ObserverDesign {
+    /// The gain L (predictor) or M (current), states x outputs.
+    #[serde(with = "crate::serde_rows::matrix")]
+    pub gain: DMatrix<f64>,
+    /// Which observer equations `gain` belongs to.
+    pub form: ObserverForm,
+    /// The model (with its operating point, if any).
+    pub model: Model,
+    /// How well the error-dynamics poles were placed.
+    pub report: PlacementReport,
+}
