@@ -165,6 +165,12 @@ pub enum Error {
         /// The iteration bound.
         iterations: usize,
     },
+    /// A computation overflowed `f64` (e.g. `e^A` of a matrix with huge positive eigenvalues).
+    #[error("{what} overflowed: the result has entries beyond the range of f64")]
+    Overflow {
+        /// What was being computed.
+        what: &'static str,
+    },
 }
 
 /// Result alias of the design library.

@@ -10,7 +10,9 @@
 #![deny(missing_docs)]
 
 pub mod design;
+pub mod discretize;
 pub mod error;
+pub mod expm;
 pub mod linalg;
 pub mod serde_rows;
 pub mod state_space;

@@ -1,0 +1,358 @@
+//! The matrix exponential `e^A` by scaling and squaring with a diagonal Padé approximant.
+//!
+//! This is Higham's method (2005) with the refinements of Al-Mohy & Higham (2009): the Padé degree
+//! `m ∈ {3, 5, 7, 9, 13}` and the number of squarings `s` are chosen from the quantities
+//! `d_p = ‖A^p‖₁^{1/p}`, which for non-normal matrices can be far smaller than `‖A‖₁` and so avoid
+//! over-scaling (the loss of accuracy that hurts the classic algorithm on matrices such as
+//! `[[1, 1e8], [0, 1]]`). After that, the extra squarings `ℓ` that the backward error bound of the
+//! truncated series demands are added (Al-Mohy & Higham's `ℓ` correction, computed from
+//! `‖ |A|^{2m+1} ‖₁` by matrix-vector products).
+//!
+//! Why our own code rather than nalgebra's `exp()`: nalgebra's version is accurate, but it
+//! `unwrap`s internally (a path to a panic on pathological input), reports nothing about the work
+//! it did, and forms more matrix powers than needed. Here the work is bounded and reported
+//! ([`ExpmInfo`]), `d_8` and `d_10` use rigorous upper bounds from the powers we already have, and
+//! a non-finite result is an error, not a silent `inf`. Tests compare both against scipy and
+//! against 40-digit references (`tests/expm.rs`).
+//!
+//! # References
+//! * N. J. Higham, "The scaling and squaring method for the matrix exponential revisited",
+//!   SIAM J. Matrix Anal. Appl. 26(4), 1179–1193, 2005.
+//! * A. H. Al-Mohy, N. J. Higham, "A new scaling and squaring algorithm for the matrix
+//!   exponential", SIAM J. Matrix Anal. Appl. 31(3), 970–989, 2009.
+
+use crate::error::{Error, Result};
+use crate::validate;
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+/// What the exponential did: Padé degree, number of squarings and the 1-norm of the input.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ExpmInfo {
+    /// Degree `m` of the diagonal Padé approximant used (0 for the 1x1 and zero-matrix shortcuts).
+    pub pade_degree: usize,
+    /// Number of squarings `s` (the input was scaled by `2^-s`).
+    pub squarings: u32,
+    /// `‖A‖₁` of the input.
+    pub one_norm: f64,
+}
+
+/// Largest `θ_m` such that the degree-`m` Padé approximant has backward error at most `2^-53` for
+/// `‖A‖ ≤ θ_m` (Higham 2005, Table 2.3; `θ_13 = 4.25` as in Al-Mohy & Higham 2009, Table 3.1,
+/// because the `ℓ` correction covers the rest).
+const THETA3: f64 = 1.495_585_217_958_292e-2;
+const THETA5: f64 = 2.539_398_330_063_23e-1;
+const THETA7: f64 = 9.504_178_996_162_932e-1;
+const THETA9: f64 = 2.097_847_961_257_068e0;
+const THETA13: f64 = 4.25;
+
+const B3: [f64; 4] = [120.0, 60.0, 12.0, 1.0];
+const B5: [f64; 6] = [30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0];
+const B7: [f64; 8] = [17_297_280.0, 8_648_640.0, 1_995_840.0, 277_200.0, 25_200.0, 1_512.0, 56.0, 1.0];
+const B9: [f64; 10] = [
+    17_643_225_600.0,
+    8_821_612_800.0,
+    2_075_673_600.0,
+    302_702_400.0,
+    30_270_240.0,
+    2_162_160.0,
+    110_880.0,
+    3_960.0,
+    90.0,
+    1.0,
+];
+const B13: [f64; 14] = [
+    64_764_752_532_480_000.0,
+    32_382_376_266_240_000.0,
+    7_771_770_303_897_600.0,
+    1_187_353_796_428_800.0,
+    129_060_195_264_000.0,
+    10_559_470_521_600.0,
+    670_442_572_800.0,
+    33_522_128_640.0,
+    1_323_241_920.0,
+    40_840_800.0,
+    960_960.0,
+    16_380.0,
+    182.0,
+    1.0,
+];
+
+/// Matrix exponential `e^A` of a square, finite matrix.
+///
+/// # When to use
+/// Any dense `e^{A t}`; ZOH discretization calls it on the block matrix `[[A, B], [0, 0]]·Ts`
+/// (see [`crate::discretize`]). Accuracy is that of scipy's `expm` and MATLAB's `expm`
+/// (relative error a small multiple of `cond(exp, A)·eps`).
+///
+/// # Errors
+/// [`Error::Shape`] / [`Error::Empty`] unless `A` is square and non-empty, [`Error::NonFinite`]
+/// for NaN/inf entries, [`Error::Overflow`] when `e^A` does not fit in `f64`.
+///
+/// # Examples
+/// ```
+/// use luenberger::expm::expm;
+/// use nalgebra::dmatrix;
+/// // A nilpotent matrix: e^A = I + A exactly.
+/// let e = expm(&dmatrix![0.0, 2.0; 0.0, 0.0])?;
+/// assert!((e - dmatrix![1.0, 2.0; 0.0, 1.0]).norm() < 1e-15);
+/// # Ok::<(), luenberger::Error>(())
+/// ```
+///
+/// # References
+/// Higham (2005); Al-Mohy & Higham (2009) — see the module documentation.
+pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    expm_with_info(a).map(|(e, _)| e)
+}
+
+/// [`expm`] plus what it did (Padé degree, squarings, `‖A‖₁`).
+///
+/// # Errors
+/// As [`expm`].
+pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
+    let n = validate::square("A", a)?;
+    validate::finite("A", a)?;
+    let one_norm = norm1(a);
+    let info = |m, s| ExpmInfo { pade_degree: m, squarings: s, one_norm };
+    if n == 1 {
+        let e = DMatrix::from_element(1, 1, a[(0, 0)].exp());
+        return finite_result(e).map(|e| (e, info(0, 0)));
+    }
+    if one_norm == 0.0 {
+        return Ok((DMatrix::identity(n, n), info(0, 0)));
+    }
+
+    let ident = DMatrix::<f64>::identity(n, n);
+    let a2 = a * a;
+    let a4 = &a2 * &a2;
+    let n2 = norm1(&a2);
+    let n4 = norm1(&a4);
+    let d4 = n4.powf(0.25);
+    // ‖A⁶‖ ≤ ‖A⁴‖‖A²‖: an upper bound keeps the choice safe without forming A⁶ yet.
+    let d6_bound = (n4 * n2).powf(1.0 / 6.0);
+    let eta1 = d4.max(d6_bound);
+    let abs_powers = AbsPowerNorms::new(a);
+    if eta1 <= THETA3 && ell(&abs_powers, one_norm, 3, 0) == 0 {
+        let (u, v) = pade_low(a, &[&ident, &a2], &B3);
+        return solve_and_square(u, v, 0).map(|e| (e, info(3, 0)));
+    }
+    if eta1 <= THETA5 && ell(&abs_powers, one_norm, 5, 0) == 0 {
+        let (u, v) = pade_low(a, &[&ident, &a2, &a4], &B5);
+        return solve_and_square(u, v, 0).map(|e| (e, info(5, 0)));
+    }
+    let a6 = &a4 * &a2;
+    let n6 = norm1(&a6);
+    let d6 = n6.powf(1.0 / 6.0);
+    // ‖A⁸‖₁ and ‖A¹⁰‖₁ by Hager/Higham 1-norm estimation through matrix-vector products (as
+    // Al-Mohy & Higham do), capped by the submultiplicative bounds from the powers we have.
+    let n8 = norm1_estimate(&[&a4, &a4]).min(n4 * n4).min(n6 * n2);
+    let n10 = norm1_estimate(&[&a6, &a4]).min(n6 * n4);
+    let d8 = n8.powf(0.125);
+    let d10 = n10.powf(0.1);
+    let eta3 = d6.max(d8);
+    if eta3 <= THETA7 && ell(&abs_powers, one_norm, 7, 0) == 0 {
+        let (u, v) = pade_low(a, &[&ident, &a2, &a4, &a6], &B7);
+        return solve_and_square(u, v, 0).map(|e| (e, info(7, 0)));
+    }
+    if eta3 <= THETA9 && ell(&abs_powers, one_norm, 9, 0) == 0 {
+        let a8 = &a4 * &a4;
+        let (u, v) = pade_low(a, &[&ident, &a2, &a4, &a6, &a8], &B9);
+        return solve_and_square(u, v, 0).map(|e| (e, info(9, 0)));
+    }
+    let eta5 = eta3.min(d8.max(d10));
+    let s0 = if eta5 > THETA13 { (eta5 / THETA13).log2().ceil() } else { 0.0 };
+    // eta5 is finite (A is finite), so s0 < 1100 and the cast is exact.
+    let s0 = s0 as u32;
+    let s = s0 + ell(&abs_powers, one_norm, 13, s0);
+    let (u, v) = pade13_scaled(a, &a2, &a4, &a6, s);
+    solve_and_square(u, v, s).map(|e| (e, info(13, s)))
+}
+
+/// 1-norm (largest absolute column sum).
+fn norm1(m: &DMatrix<f64>) -> f64 {
+    m.column_iter().map(|c| c.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
+}
+
+/// Estimate of `‖M₁ M₂ ⋯‖₁` without forming the product: Hager's method as refined by Higham
+/// (LAPACK `dlacon`), at most 5 iterations of one product with the matrix and one with its
+/// transpose. The result is a lower bound that is exact in most cases.
+///
+/// # References
+/// N. J. Higham, "FORTRAN codes for estimating the one-norm of a real or complex matrix", ACM TOMS
+/// 14(4), 1988.
+fn norm1_estimate(factors: &[&DMatrix<f64>]) -> f64 {
+    use nalgebra::DVector;
+    let n = factors.first().map_or(0, |f| f.ncols());
+    if n == 0 {
+        return 0.0;
+    }
+    let apply = |x: &DVector<f64>| factors.iter().rev().fold(x.clone(), |v, f| *f * v);
+    let apply_t = |x: &DVector<f64>| factors.iter().fold(x.clone(), |v, f| f.tr_mul(&v));
+    let mut x = DVector::<f64>::from_element(n, 1.0 / n as f64);
+    let mut est = 0.0f64;
+    let mut last_j = usize::MAX;
+    for _ in 0..5 {
+        let y = apply(&x);
+        let y_norm = y.iter().map(|v| v.abs()).sum::<f64>();
+        if y_norm <= est {
+            break;
+        }
+        est = y_norm;
+        let xi = y.map(|v| if v >= 0.0 { 1.0 } else { -1.0 });
+        let z = apply_t(&xi);
+        let j = z.iamax();
+        if z[j].abs() <= z.dot(&x) || j == last_j {
+            break;
+        }
+        last_j = j;
+        x = DVector::zeros(n);
+        x[j] = 1.0;
+    }
+    // Higham's extra test vector with alternating signs guards against the bad cases of Hager.
+    let alt = DVector::<f64>::from_fn(n, |i, _| {
+        let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+        sign * (1.0 + i as f64 / (n as f64 - 1.0).max(1.0))
+    });
+    let alt_est = 2.0 * apply(&alt).iter().map(|v| v.abs()).sum::<f64>() / (3.0 * n as f64);
+    est.max(alt_est)
+}
+
+/// `‖ |A|^p ‖₁` for the few `p` that the `ℓ` correction needs, by `v ← v |A|` products (the 1-norm of
+/// a non-negative matrix is `max(1ᵀ M)`), so it costs `O(p n²)` instead of matrix products.
+struct AbsPowerNorms {
+    abs_t: DMatrix<f64>,
+}
+
+impl AbsPowerNorms {
+    fn new(a: &DMatrix<f64>) -> Self {
+        AbsPowerNorms { abs_t: a.map(f64::abs).transpose() }
+    }
+
+    fn norm_of_power(&self, p: usize) -> f64 {
+        let n = self.abs_t.nrows();
+        let mut v = nalgebra::DVector::<f64>::from_element(n, 1.0);
+        let mut w = nalgebra::DVector::<f64>::zeros(n);
+        for _ in 0..p {
+            w.gemv(1.0, &self.abs_t, &v, 0.0);
+            std::mem::swap(&mut v, &mut w);
+        }
+        v.max()
+    }
+}
+
+/// Al-Mohy & Higham's `ℓ`: extra squarings so that the dominant term `c_{2m+1} A^{2m+1}` of the
+/// backward error of the (already `2^-s`-scaled) approximant stays below `u = 2^-53` relative.
+fn ell(abs_powers: &AbsPowerNorms, one_norm: f64, m: usize, s: u32) -> u32 {
+    let p = 2 * m + 1;
+    // |c_{2m+1}| = (m!)² / ((2m)! (2m+1)!), as a product to stay in range.
+    let mut c = 1.0f64;
+    for k in 1..=m {
+        c *= k as f64 / (m + k) as f64;
+    }
+    for k in 1..=p {
+        c /= k as f64;
+    }
+    let scale = 2f64.powi(-(s as i32));
+    let num = abs_powers.norm_of_power(p) * scale.powi(p as i32);
+    let den = one_norm * scale;
+    if !(num > 0.0 && den > 0.0) {
+        return 0;
+    }
+    let alpha = c * num / den;
+    let value = ((alpha / f64::EPSILON * 2.0).log2() / (2 * m) as f64).ceil();
+    // value is bounded by (log2(huge)/26) < 100 for finite inputs; a NaN fails the test.
+    if value > 0.0 {
+        value.min(2000.0) as u32
+    } else {
+        0
+    }
+}
+
+/// U and V of the Padé approximant of degree 3, 5, 7 or 9 from the even powers `[I, A², A⁴, …]`.
+fn pade_low(a: &DMatrix<f64>, even: &[&DMatrix<f64>], b: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = a.nrows();
+    let mut odd = DMatrix::<f64>::zeros(n, n);
+    let mut v = DMatrix::<f64>::zeros(n, n);
+    for (k, p) in even.iter().enumerate() {
+        axpy(&mut odd, b[2 * k + 1], p, 1.0);
+        axpy(&mut v, b[2 * k], p, 1.0);
+    }
+    (a * odd, v)
+}
+
+/// U and V of the degree-13 approximant of `2^-s A`, with Higham's evaluation in 6 products.
+fn pade13_scaled(
+    a: &DMatrix<f64>,
+    a2: &DMatrix<f64>,
+    a4: &DMatrix<f64>,
+    a6: &DMatrix<f64>,
+    s: u32,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = a.nrows();
+    let b = &B13;
+    let f = 2f64.powi(-(s as i32));
+    let (f2, f4, f6) = (f * f, f.powi(4), f.powi(6));
+    let mut w1 = DMatrix::<f64>::zeros(n, n);
+    axpy(&mut w1, b[13] * f6, a6, 0.0);
+    axpy(&mut w1, b[11] * f4, a4, 1.0);
+    axpy(&mut w1, b[9] * f2, a2, 1.0);
+    let mut inner = DMatrix::<f64>::zeros(n, n);
+    inner.gemm(f6, a6, &w1, 0.0);
+    axpy(&mut inner, b[7] * f6, a6, 1.0);
+    axpy(&mut inner, b[5] * f4, a4, 1.0);
+    axpy(&mut inner, b[3] * f2, a2, 1.0);
+    for i in 0..n {
+        inner[(i, i)] += b[1];
+    }
+    let mut u = DMatrix::<f64>::zeros(n, n);
+    u.gemm(f, a, &inner, 0.0);
+
+    let mut z1 = DMatrix::<f64>::zeros(n, n);
+    axpy(&mut z1, b[12] * f6, a6, 0.0);
+    axpy(&mut z1, b[10] * f4, a4, 1.0);
+    axpy(&mut z1, b[8] * f2, a2, 1.0);
+    let mut v = DMatrix::<f64>::zeros(n, n);
+    v.gemm(f6, a6, &z1, 0.0);
+    axpy(&mut v, b[6] * f6, a6, 1.0);
+    axpy(&mut v, b[4] * f4, a4, 1.0);
+    axpy(&mut v, b[2] * f2, a2, 1.0);
+    for i in 0..n {
+        v[(i, i)] += b[0];
+    }
+    (u, v)
+}
+
+/// `r = (V − U)⁻¹ (V + U)`, evaluated as `I + 2 (V − U)⁻¹ U` so that the identity part is exact
+/// (this matters for small `‖A‖`, where `r ≈ I + A`), then `s` squarings.
+fn solve_and_square(u: DMatrix<f64>, v: DMatrix<f64>, s: u32) -> Result<DMatrix<f64>> {
+    let n = u.nrows();
+    let q = v - &u;
+    let lu = q.lu();
+    let mut r =
+        lu.solve(&u).ok_or(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 })?;
+    r *= 2.0;
+    for i in 0..n {
+        r[(i, i)] += 1.0;
+    }
+    let mut tmp = DMatrix::<f64>::zeros(r.nrows(), r.ncols());
+    for _ in 0..s {
+        tmp.gemm(1.0, &r, &r, 0.0);
+        std::mem::swap(&mut r, &mut tmp);
+    }
+    finite_result(r)
+}
+
+/// `y ← alpha x + beta y` entrywise (nalgebra's `axpy` is for vectors only).
+fn axpy(y: &mut DMatrix<f64>, alpha: f64, x: &DMatrix<f64>, beta: f64) {
+    for (yi, xi) in y.as_mut_slice().iter_mut().zip(x.as_slice()) {
+        *yi = alpha * xi + beta * *yi;
+    }
+}
+
+fn finite_result(e: DMatrix<f64>) -> Result<DMatrix<f64>> {
+    if e.iter().all(|x| x.is_finite()) {
+        Ok(e)
+    } else {
+        Err(Error::Overflow { what: "matrix exponential" })
+    }
+}
