@@ -1,0 +1,675 @@
+//! Observability and controllability: the Kalman matrices with a numerical rank report, the PBH
+//! (Hautus) test at every eigenvalue, detectability and stabilizability with an optional stability
+//! margin, and the orthogonal staircase decomposition that splits off the unobservable
+//! (uncontrollable) part.
+//!
+//! Every answer is a report a user can read: the rank comes with the tolerance used and the
+//! singular values it was decided on; every mode comes with its PBH singular value and verdict.
+//! Tolerances are explicit arguments ([`AnalysisOptions`]) with documented defaults; nothing here
+//! reads a global setting.
+//!
+//! Which verdict to trust: the staircase decomposition (orthogonal transformations only) is the
+//! numerically reliable test and decides both verdicts (*observable/controllable* and
+//! *detectable/stabilizable*). The rank of the Kalman matrix `[C; CA; …; CA^{n−1}]` — the textbook
+//! test that MATLAB's `rank(obsv(A, C))` performs — is computed and reported with its singular
+//! values and tolerance, but the powers of `A` make it unreliable as soon as eigenvalues differ in
+//! magnitude (it routinely reports full rank for a pair with a planted unobservable mode at
+//! `λ = 3`). The PBH singular values measure, mode by mode, how close the pair is to losing the
+//! property. When the tests disagree the report says so in `warnings`.
+//!
+//! Duality: `(A, C)` is observable iff `(Aᵀ, Cᵀ)` is controllable, and `ctrb(A, B) = obsv(Aᵀ, Bᵀ)ᵀ`.
+//!
+//! # References
+//! * R. E. Kalman, "Mathematical description of linear dynamical systems", SIAM J. Control 1(2), 1963.
+//! * M. L. J. Hautus, "Controllability and observability conditions of linear autonomous
+//!   systems", Indag. Math. 31, 1969 (PBH test).
+//! * P. Van Dooren, "The generalized eigenstructure problem in linear system theory", IEEE TAC
+//!   26(1), 1981 (staircase form); A. Varga, "Computation of irreducible generalized state-space
+//!   realizations", Kybernetika 26(2), 1990; SLICOT `AB01ND`.
+
+use crate::design::Model;
+use crate::error::{Error, Result};
+use crate::linalg;
+use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
+use crate::validate;
+use nalgebra::{Complex, DMatrix, SVD};
+use serde::{Deserialize, Serialize};
+
+/// Continuous or discrete time: decides what "stable" means for a mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Domain {
+    /// Stable means `Re λ < −margin`.
+    Continuous,
+    /// Stable means `|λ| < 1 − margin`.
+    Discrete,
+}
+
+impl Domain {
+    /// Whether `lambda` is stable with the given margin (see the variants).
+    pub fn is_stable(self, lambda: Complex<f64>, margin: f64) -> bool {
+        match self {
+            Domain::Continuous => lambda.re < -margin,
+            Domain::Discrete => lambda.norm() < 1.0 - margin,
+        }
+    }
+
+    /// Signed distance to the stability boundary: `−Re λ` (continuous) or `1 − |λ|` (discrete).
+    /// Positive for stable modes.
+    pub fn stability_distance(self, lambda: Complex<f64>) -> f64 {
+        match self {
+            Domain::Continuous => -lambda.re,
+            Domain::Discrete => 1.0 - lambda.norm(),
+        }
+    }
+
+    /// The stability requirement in words, for messages.
+    pub fn requirement(self) -> &'static str {
+        match self {
+            Domain::Continuous => "Re λ < 0",
+            Domain::Discrete => "|λ| < 1",
+        }
+    }
+}
+
+/// The models the analysis accepts: anything with `(A, B, C)` and a time domain.
+pub trait LinearModel {
+    /// State matrix.
+    fn a(&self) -> &DMatrix<f64>;
+    /// Input matrix.
+    fn b(&self) -> &DMatrix<f64>;
+    /// Output matrix.
+    fn c(&self) -> &DMatrix<f64>;
+    /// Time domain.
+    fn domain(&self) -> Domain;
+}
+
+impl LinearModel for ContinuousStateSpace {
+    fn a(&self) -> &DMatrix<f64> {
+        ContinuousStateSpace::a(self)
+    }
+    fn b(&self) -> &DMatrix<f64> {
+        ContinuousStateSpace::b(self)
+    }
+    fn c(&self) -> &DMatrix<f64> {
+        ContinuousStateSpace::c(self)
+    }
+    fn domain(&self) -> Domain {
+        Domain::Continuous
+    }
+}
+
+impl LinearModel for DiscreteStateSpace {
+    fn a(&self) -> &DMatrix<f64> {
+        DiscreteStateSpace::a(self)
+    }
+    fn b(&self) -> &DMatrix<f64> {
+        DiscreteStateSpace::b(self)
+    }
+    fn c(&self) -> &DMatrix<f64> {
+        DiscreteStateSpace::c(self)
+    }
+    fn domain(&self) -> Domain {
+        Domain::Discrete
+    }
+}
+
+impl LinearModel for Model {
+    fn a(&self) -> &DMatrix<f64> {
+        Model::a(self)
+    }
+    fn b(&self) -> &DMatrix<f64> {
+        Model::b(self)
+    }
+    fn c(&self) -> &DMatrix<f64> {
+        Model::c(self)
+    }
+    fn domain(&self) -> Domain {
+        if self.is_discrete() {
+            Domain::Discrete
+        } else {
+            Domain::Continuous
+        }
+    }
+}
+
+/// Tolerances and margin of an analysis. All optional parts have documented defaults; the values
+/// actually used are reported.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct AnalysisOptions {
+    /// Absolute tolerance for the rank of the Kalman matrix; default `max(rows, cols)·eps·σ_max`
+    /// (MATLAB `rank`, numpy `matrix_rank`).
+    pub rank_tolerance: Option<f64>,
+    /// Absolute tolerance below which a PBH singular value marks a mode as lost; default
+    /// `√eps · (‖[A; C]‖_F + |λ|)` (an eigenvalue computed with relative error `δ` gives a PBH value
+    /// of order `δ·‖A‖` for a truly unobservable mode, and `δ` is `√eps` for double eigenvalues).
+    pub pbh_tolerance: Option<f64>,
+    /// Absolute tolerance of the staircase rank decisions; default `√eps·max(‖A‖_F, ‖B‖_F, 1)`
+    /// (the `√eps` of MATLAB's `minreal`). SLICOT `AB01ND` defaults to the much smaller
+    /// `n²·eps·max(‖A‖_F, ‖B‖_F)`, which declares a mode observable on rounding noise when the
+    /// observable part is itself weakly coupled (the hidden subspace is then ill-conditioned); a
+    /// mode seen through a coupling below `√eps` is unobservable for any practical observer.
+    pub staircase_tolerance: Option<f64>,
+    /// Stability margin for detectability/stabilizability: a hidden mode must satisfy
+    /// `Re λ < −margin` (continuous) or `|λ| < 1 − margin` (discrete). Default 0.
+    pub stability_margin: f64,
+}
+
+/// Numerical rank of a matrix, with everything it was decided on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RankReport {
+    /// Number of singular values above `tolerance`.
+    pub rank: usize,
+    /// The rank needed for the property (the number of states).
+    pub required: usize,
+    /// The absolute tolerance used.
+    pub tolerance: f64,
+    /// All singular values, descending.
+    pub singular_values: Vec<f64>,
+    /// The `required`-th largest singular value, the one that decides full rank (0 when the
+    /// matrix has fewer singular values than `required`).
+    pub sigma_min: f64,
+    /// `σ_max / sigma_min` (infinite when `sigma_min = 0`).
+    pub condition: f64,
+    /// `rank == required`.
+    pub full_rank: bool,
+}
+
+/// Numerical rank of `m` with tolerance `tol` (default `max(rows, cols)·eps·σ_max`).
+pub fn rank_report(m: &DMatrix<f64>, required: usize, tol: Option<f64>) -> RankReport {
+    let sv = linalg::singular_values(m);
+    let sigma_max = sv.first().copied().unwrap_or(0.0);
+    let sigma_min = sv.last().copied().unwrap_or(0.0);
+    let tolerance = tol.unwrap_or_else(|| linalg::default_rank_tolerance(m.nrows(), m.ncols(), sigma_max));
+    let rank = sv.iter().filter(|&&s| s > tolerance).count();
+    // The rank relevant to `required` columns: singular values beyond the smaller dimension are 0.
+    let smallest_needed = if sv.len() >= required && required > 0 { sv[required - 1] } else { 0.0 };
+    let condition = if smallest_needed > 0.0 { sigma_max / smallest_needed } else { f64::INFINITY };
+    RankReport {
+        rank,
+        required,
+        tolerance,
+        singular_values: sv,
+        sigma_min: if required > 0 { smallest_needed } else { sigma_min },
+        condition,
+        full_rank: rank >= required,
+    }
+}
+
+/// Controllability matrix `[B, AB, A²B, …, A^{n−1}B]` (n x n·m).
+///
+/// # Errors
+/// [`Error::Shape`], [`Error::Empty`], [`Error::NonFinite`] for a non-square `A` or a `B` whose rows
+/// differ from the states.
+///
+/// # Examples
+/// ```
+/// use luenberger::observability::ctrb;
+/// use nalgebra::dmatrix;
+/// let c = ctrb(&dmatrix![1.0, 2.0; 3.0, 4.0], &dmatrix![5.0; 7.0])?;
+/// assert_eq!(c, dmatrix![5.0, 19.0; 7.0, 43.0]);
+/// # Ok::<(), luenberger::Error>(())
+/// ```
+pub fn ctrb(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    let n = check_pair(a, "B", b, true)?;
+    let m = b.ncols();
+    let mut out = DMatrix::<f64>::zeros(n, n * m);
+    let mut block = b.clone();
+    for k in 0..n {
+        out.view_mut((0, k * m), (n, m)).copy_from(&block);
+        if k + 1 < n {
+            block = a * &block;
+        }
+    }
+    Ok(out)
+}
+
+/// Observability matrix `[C; CA; CA²; …; CA^{n−1}]` (n·p x n).
+///
+/// # Errors
+/// As [`ctrb`], for `C` whose columns differ from the states.
+///
+/// # Examples
+/// ```
+/// use luenberger::observability::obsv;
+/// use nalgebra::dmatrix;
+/// let o = obsv(&dmatrix![1.0, 2.0; 3.0, 4.0], &dmatrix![5.0, 7.0])?;
+/// assert_eq!(o, dmatrix![5.0, 7.0; 26.0, 38.0]);
+/// # Ok::<(), luenberger::Error>(())
+/// ```
+pub fn obsv(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    let n = check_pair(a, "C", c, false)?;
+    let p = c.nrows();
+    let mut out = DMatrix::<f64>::zeros(n * p, n);
+    let mut block = c.clone();
+    for k in 0..n {
+        out.view_mut((k * p, 0), (p, n)).copy_from(&block);
+        if k + 1 < n {
+            block = &block * a;
+        }
+    }
+    Ok(out)
+}
+
+fn check_pair(a: &DMatrix<f64>, what: &'static str, m: &DMatrix<f64>, input: bool) -> Result<usize> {
+    let n = validate::square("A", a)?;
+    validate::finite("A", a)?;
+    validate::non_empty(what, m)?;
+    if input {
+        validate::dims(what, m, Some(n), None, "rows = states of A")?;
+    } else {
+        validate::dims(what, m, None, Some(n), "columns = states of A")?;
+    }
+    validate::finite(what, m)?;
+    Ok(n)
+}
+
+/// Verdict of the PBH test for one mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModeVerdict {
+    /// The PBH singular value is above the tolerance: the output sees (the input moves) this mode.
+    Retained,
+    /// At or below the tolerance: unobservable (uncontrollable) mode.
+    Lost,
+}
+
+/// The PBH test at one eigenvalue of `A`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModeReport {
+    /// The eigenvalue `λ` of `A`.
+    pub eigenvalue: Complex<f64>,
+    /// Smallest singular value of `[λI − A; C]` (observability) or `[A − λI, B]` (controllability).
+    pub sigma_min: f64,
+    /// Tolerance it was compared against.
+    pub tolerance: f64,
+    /// `Retained` (observable/controllable) or `Lost`.
+    pub verdict: ModeVerdict,
+    /// Whether the mode is stable with the analysis's margin.
+    pub stable: bool,
+    /// `−Re λ` (continuous) or `1 − |λ|` (discrete); positive when stable.
+    pub stability_distance: f64,
+}
+
+/// PBH test at every eigenvalue of `A` for the pair `(A, C)` (observability form `[λI − A; C]`).
+/// For controllability of `(A, B)` pass `(Aᵀ, Bᵀ)`.
+///
+/// One report per eigenvalue (complex pairs both listed), in the order of the real Schur form.
+///
+/// # Errors
+/// Shape/finiteness errors as [`obsv`]; [`Error::NoConvergence`] if the eigenvalue iteration hits
+/// its bound.
+pub fn pbh_modes(
+    a: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    domain: Domain,
+    tolerance: Option<f64>,
+    stability_margin: f64,
+) -> Result<Vec<ModeReport>> {
+    check_pair(a, "C", c, false)?;
+    let scale = a.iter().chain(c.iter()).map(|x| x * x).sum::<f64>().sqrt();
+    let eigenvalues = linalg::eigenvalues(a)?;
+    Ok(eigenvalues
+        .into_iter()
+        .map(|lambda| {
+            let sigma_min = linalg::pbh_sigma_min(a, c, lambda);
+            let tol = tolerance.unwrap_or_else(|| f64::EPSILON.sqrt() * (scale + lambda.norm()));
+            ModeReport {
+                eigenvalue: lambda,
+                sigma_min,
+                tolerance: tol,
+                verdict: if sigma_min > tol { ModeVerdict::Retained } else { ModeVerdict::Lost },
+                stable: domain.is_stable(lambda, stability_margin),
+                stability_distance: domain.stability_distance(lambda),
+            }
+        })
+        .collect())
+}
+
+/// Which property a [`PairReport`] is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Property {
+    /// Observability of `(A, C)`; the weak form is detectability.
+    Observability,
+    /// Controllability of `(A, B)`; the weak form is stabilizability.
+    Controllability,
+}
+
+/// The full observability (or controllability) analysis of a model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairReport {
+    /// Observability or controllability.
+    pub property: Property,
+    /// Time domain (what "stable" means).
+    pub domain: Domain,
+    /// Number of states.
+    pub states: usize,
+    /// Rank of the Kalman matrix `obsv(A, C)` / `ctrb(A, B)`.
+    pub matrix_rank: RankReport,
+    /// PBH test at every eigenvalue.
+    pub modes: Vec<ModeReport>,
+    /// Observable / controllable: the staircase decomposition finds no hidden part
+    /// (`staircase_order == states`).
+    pub holds: bool,
+    /// Dimension of the observable (controllable) part found by the staircase decomposition.
+    pub staircase_order: usize,
+    /// Detectable / stabilizable: every eigenvalue of the unobservable (uncontrollable) part of the
+    /// staircase form is stable with `stability_margin`.
+    pub weakly_holds: bool,
+    /// Eigenvalues of the unobservable (uncontrollable) part of the staircase form.
+    pub hidden_modes: Vec<Complex<f64>>,
+    /// Hidden modes that violate the stability requirement (they make the pair undetectable /
+    /// unstabilizable).
+    pub offending_modes: Vec<Complex<f64>>,
+    /// The margin used.
+    pub stability_margin: f64,
+    /// Smallest PBH singular value over all modes: how close the pair is to losing the property.
+    pub min_mode_sigma: f64,
+    /// Disagreements between the tests, scaling problems, etc.
+    pub warnings: Vec<String>,
+}
+
+impl PairReport {
+    /// Modes whose PBH verdict is [`ModeVerdict::Lost`].
+    pub fn lost_modes(&self) -> impl Iterator<Item = &ModeReport> {
+        self.modes.iter().filter(|m| m.verdict == ModeVerdict::Lost)
+    }
+}
+
+/// Observability analysis of `(A, C)`: rank of `obsv(A, C)`, PBH at each eigenvalue, staircase
+/// (which decides the verdicts), detectability with `opts.stability_margin`.
+///
+/// # When to use
+/// Before designing an observer: an observer with arbitrary poles exists iff the pair is
+/// observable; a stable observer exists iff it is detectable (hidden modes stable). The PBH
+/// singular values show which mode is close to being lost, e.g. a joint whose encoder carries
+/// little information.
+///
+/// # Errors
+/// Shape/finiteness errors; [`Error::NoConvergence`] if an eigenvalue or SVD iteration hits its bound.
+///
+/// # Examples
+/// ```
+/// use luenberger::observability::{observability, AnalysisOptions};
+/// use luenberger::ContinuousStateSpace;
+/// use nalgebra::dmatrix;
+/// // The lesson's joint: position measured, velocity reconstructed.
+/// let joint = ContinuousStateSpace::new(
+///     dmatrix![0.0, 1.0; 0.0, -1.0], dmatrix![0.0; 5.0], dmatrix![1.0, 0.0], None)?;
+/// let r = observability(&joint, &AnalysisOptions::default())?;
+/// assert!(r.holds && r.weakly_holds);
+/// assert_eq!(r.matrix_rank.rank, 2);
+/// # Ok::<(), luenberger::Error>(())
+/// ```
+///
+/// # References
+/// Kalman (1963), Hautus (1969), Van Dooren (1981); see the module documentation.
+pub fn observability<M: LinearModel + ?Sized>(model: &M, opts: &AnalysisOptions) -> Result<PairReport> {
+    analyze_pair(model.a(), model.c(), model.domain(), opts, Property::Observability)
+}
+
+/// Controllability analysis of `(A, B)` (the dual of [`observability`]): rank of `ctrb(A, B)`,
+/// PBH `[A − λI, B]` at each eigenvalue, staircase, stabilizability.
+///
+/// # When to use
+/// Before designing state feedback `u = −K x` (closed loop `A − B K`): arbitrary poles need
+/// controllability, a stabilizing `K` needs stabilizability.
+///
+/// # Errors
+/// As [`observability`].
+pub fn controllability<M: LinearModel + ?Sized>(model: &M, opts: &AnalysisOptions) -> Result<PairReport> {
+    analyze_pair(
+        &model.a().transpose(),
+        &model.b().transpose(),
+        model.domain(),
+        opts,
+        Property::Controllability,
+    )
+}
+
+/// Observability-form analysis of `(a, c)`; controllability passes the transposed pair.
+fn analyze_pair(
+    a: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    domain: Domain,
+    opts: &AnalysisOptions,
+    property: Property,
+) -> Result<PairReport> {
+    if !(opts.stability_margin.is_finite() && opts.stability_margin >= 0.0) {
+        return Err(Error::InvalidArgument {
+            what: "stability margin",
+            value: opts.stability_margin.to_string(),
+            reason: "must be finite and non-negative".to_string(),
+        });
+    }
+    for (what, t) in [
+        ("rank tolerance", opts.rank_tolerance),
+        ("PBH tolerance", opts.pbh_tolerance),
+        ("staircase tolerance", opts.staircase_tolerance),
+    ] {
+        if let Some(t) = t {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(Error::InvalidArgument {
+                    what,
+                    value: t.to_string(),
+                    reason: "must be finite and non-negative".to_string(),
+                });
+            }
+        }
+    }
+    let n = check_pair(a, "C", c, false)?;
+    let kalman = obsv(a, c)?;
+    let matrix_rank = rank_report(&kalman, n, opts.rank_tolerance);
+    let modes = pbh_modes(a, c, domain, opts.pbh_tolerance, opts.stability_margin)?;
+    let stair = staircase_controllability(&a.transpose(), &c.transpose(), opts.staircase_tolerance)?;
+    let order = stair.order;
+    let hidden_modes = if order < n {
+        let a22 = stair.a.view((order, order), (n - order, n - order)).into_owned();
+        linalg::eigenvalues(&a22)?
+    } else {
+        Vec::new()
+    };
+    let offending_modes: Vec<_> =
+        hidden_modes.iter().copied().filter(|&l| !domain.is_stable(l, opts.stability_margin)).collect();
+    let min_mode_sigma = modes.iter().map(|m| m.sigma_min).fold(f64::INFINITY, f64::min);
+    let (word, weak) = match property {
+        Property::Observability => ("observable", "unobservable"),
+        Property::Controllability => ("controllable", "uncontrollable"),
+    };
+    let mut warnings = Vec::new();
+    if matrix_rank.full_rank != (order == n) {
+        warnings.push(format!(
+            "the rank of the Kalman matrix ({} of {n}) and the staircase decomposition ({word} part of dimension {order}, the verdict used) disagree: the pair is close to {weak} or badly scaled",
+            matrix_rank.rank
+        ));
+    }
+    let lost = modes.iter().filter(|m| m.verdict == ModeVerdict::Lost).count();
+    if lost != n - order {
+        warnings.push(format!(
+            "the PBH test marks {lost} mode(s) as {weak}, the staircase decomposition {} (repeated or nearly repeated eigenvalues make PBH counting ambiguous)",
+            n - order
+        ));
+    }
+    if matrix_rank.condition > 1e12 && matrix_rank.full_rank {
+        warnings.push(format!(
+            "the {} matrix is badly conditioned (condition {:.1e}); the verdict is sensitive to scaling",
+            if property == Property::Observability { "observability" } else { "controllability" },
+            matrix_rank.condition
+        ));
+    }
+    Ok(PairReport {
+        property,
+        domain,
+        states: n,
+        holds: order == n,
+        matrix_rank,
+        modes,
+        staircase_order: order,
+        weakly_holds: offending_modes.is_empty(),
+        hidden_modes,
+        offending_modes,
+        stability_margin: opts.stability_margin,
+        min_mode_sigma,
+        warnings,
+    })
+}
+
+/// An orthogonal staircase (Kalman) decomposition.
+///
+/// Controllability form (from [`staircase_controllability`]):
+/// `Zᵀ A Z = [[A_c, A_12], [0, A_u]]`, `Zᵀ B = [[B_c], [0]]`, with `(A_c, B_c)` controllable and in
+/// staircase form (each sub-diagonal block has full row rank).
+/// Observability form (from [`staircase_observability`]): `Zᵀ A Z = [[A_o, 0], [A_21, A_u]]`,
+/// `C Z = [C_o, 0]`, with `(A_o, C_o)` observable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Staircase {
+    /// The orthogonal transformation `Z` (new state `z = Zᵀ x`).
+    #[serde(with = "crate::serde_rows::matrix")]
+    pub z: DMatrix<f64>,
+    /// `Zᵀ A Z`.
+    #[serde(with = "crate::serde_rows::matrix")]
+    pub a: DMatrix<f64>,
+    /// `Zᵀ B` (controllability form) or `(C Z)ᵀ`'s dual `C Z` (observability form); see the type docs.
+    #[serde(with = "crate::serde_rows::matrix")]
+    pub io: DMatrix<f64>,
+    /// Dimension of the controllable (observable) part.
+    pub order: usize,
+    /// Sizes of the staircase blocks (their sum is `order`).
+    pub block_sizes: Vec<usize>,
+    /// Absolute rank tolerance used at every step.
+    pub tolerance: f64,
+}
+
+/// Controllability staircase of `(A, B)` by orthogonal transformations (SVD-based rank decisions),
+/// the algorithm of SLICOT `AB01ND`.
+///
+/// `tol` defaults to `√eps·max(‖A‖_F, ‖B‖_F, 1)` (see [`AnalysisOptions::staircase_tolerance`]).
+///
+/// # Errors
+/// Shape/finiteness errors as [`ctrb`]; [`Error::NoConvergence`] if an SVD hits its iteration bound.
+///
+/// # Examples
+/// ```
+/// use luenberger::observability::staircase_controllability;
+/// use nalgebra::dmatrix;
+/// // x2 is not reachable from u.
+/// let s = staircase_controllability(&dmatrix![-1.0, 0.0; 0.0, -2.0], &dmatrix![1.0; 0.0], None)?;
+/// assert_eq!(s.order, 1);
+/// # Ok::<(), luenberger::Error>(())
+/// ```
+pub fn staircase_controllability(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: Option<f64>) -> Result<Staircase> {
+    let n = check_pair(a, "B", b, true)?;
+    let fro = |m: &DMatrix<f64>| m.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let tolerance = tol.unwrap_or_else(|| f64::EPSILON.sqrt() * fro(a).max(fro(b)).max(1.0));
+    let mut at = a.clone();
+    let mut bt = b.clone();
+    let mut z = DMatrix::<f64>::identity(n, n);
+    let mut k = 0usize; // states already in the controllable part
+    let mut prev = 0usize; // start column of the block that feeds the remaining states
+    let mut block_sizes = Vec::new();
+    let mut first = true;
+    // Each pass either adds at least one state or stops, so n passes bound the loop.
+    for _ in 0..n {
+        if k == n {
+            break;
+        }
+        let rows = n - k;
+        let feed = if first {
+            bt.rows(k, rows).into_owned()
+        } else {
+            let last = block_sizes.last().copied().unwrap_or(0);
+            at.view((k, prev), (rows, last)).into_owned()
+        };
+        let (u, rank) = row_compression(&feed, tolerance)?;
+        if rank == 0 {
+            break;
+        }
+        // Apply U to the remaining rows/columns: A ← diag(I, Uᵀ) A diag(I, U), likewise B and Z.
+        let a_rows = u.tr_mul(&at.rows(k, rows));
+        at.rows_mut(k, rows).copy_from(&a_rows);
+        let a_cols = at.columns(k, rows) * &u;
+        at.columns_mut(k, rows).copy_from(&a_cols);
+        let b_rows = u.tr_mul(&bt.rows(k, rows));
+        bt.rows_mut(k, rows).copy_from(&b_rows);
+        let z_cols = z.columns(k, rows) * &u;
+        z.columns_mut(k, rows).copy_from(&z_cols);
+        // Exact zeros below the rank where the transformation annihilated the feed block.
+        if first {
+            bt.view_mut((k + rank, 0), (rows - rank, bt.ncols())).fill(0.0);
+        } else {
+            let last = block_sizes.last().copied().unwrap_or(0);
+            at.view_mut((k + rank, prev), (rows - rank, last)).fill(0.0);
+        }
+        prev = k;
+        k += rank;
+        block_sizes.push(rank);
+        first = false;
+    }
+    Ok(Staircase { z, a: at, io: bt, order: k, block_sizes, tolerance })
+}
+
+/// Observability staircase of `(A, C)`: the dual of [`staircase_controllability`] applied to
+/// `(Aᵀ, Cᵀ)`, returned in observability form `Zᵀ A Z = [[A_o, 0], [A_21, A_u]]`, `C Z = [C_o, 0]`
+/// (field `io` holds `C Z`).
+///
+/// # Errors
+/// As [`staircase_controllability`].
+pub fn staircase_observability(a: &DMatrix<f64>, c: &DMatrix<f64>, tol: Option<f64>) -> Result<Staircase> {
+    check_pair(a, "C", c, false)?;
+    let dual = staircase_controllability(&a.transpose(), &c.transpose(), tol)?;
+    Ok(Staircase { a: dual.a.transpose(), io: dual.io.transpose(), ..dual })
+}
+
+/// Orthogonal `U` with `Uᵀ M = [R; 0]`, `R` having `rank` rows, from the SVD of `M` (padded with zero
+/// columns so that `U` is square).
+fn row_compression(m: &DMatrix<f64>, tol: f64) -> Result<(DMatrix<f64>, usize)> {
+    let rows = m.nrows();
+    let padded = if m.ncols() < rows {
+        let mut p = DMatrix::<f64>::zeros(rows, rows);
+        p.columns_mut(0, m.ncols()).copy_from(m);
+        p
+    } else {
+        m.clone()
+    };
+    let bound = linalg::schur_iteration_bound(rows.max(padded.ncols()));
+    let svd = SVD::try_new(padded, true, false, f64::EPSILON, bound)
+        .ok_or(Error::NoConvergence { algorithm: "SVD (staircase rank decision)", iterations: bound })?;
+    let rank = svd.singular_values.iter().filter(|&&s| s > tol).count();
+    let u = svd
+        .u
+        .ok_or(Error::NoConvergence { algorithm: "SVD (staircase rank decision)", iterations: bound })?;
+    Ok((u, rank))
+}
+
+/// Cheap controllability check for design code: `true` iff the staircase decomposition of
+/// `(A, B)` with its default tolerance finds no uncontrollable part. `O(n³)` and free of the
+/// powers of `A` that make `rank(ctrb)` unreliable for larger `n`.
+///
+/// # Errors
+/// As [`staircase_controllability`].
+pub fn is_controllable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<bool> {
+    Ok(staircase_controllability(a, b, None)?.order == a.nrows())
+}
+
+/// Cheap observability check, the dual of [`is_controllable`].
+///
+/// # Errors
+/// As [`staircase_observability`].
+pub fn is_observable(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<bool> {
+    Ok(staircase_observability(a, c, None)?.order == a.nrows())
+}
+
+/// Eigenvalues of the uncontrollable part of `(A, B)` (empty when controllable), from the
+/// staircase form with its default tolerance. A pole placement cannot move these.
+///
+/// # Errors
+/// As [`staircase_controllability`]; [`Error::NoConvergence`] from the eigenvalue iteration.
+pub fn uncontrollable_modes(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
+    let s = staircase_controllability(a, b, None)?;
+    let n = a.nrows();
+    if s.order == n {
+        return Ok(Vec::new());
+    }
+    linalg::eigenvalues(&s.a.view((s.order, s.order), (n - s.order, n - s.order)).into_owned())
+}
