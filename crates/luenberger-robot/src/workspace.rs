@@ -1,0 +1,144 @@
+//! Preallocated scratch memory for the dynamics algorithms (Pinocchio's `Data`).
+//!
+//! Create one per model with [`Workspace::new`]; every algorithm then runs without allocating
+//! (the public wrappers that return owned vectors allocate only their result).
+
+use crate::model::Model;
+use crate::spatial::Transform;
+use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+
+/// Scratch memory sized for one [`Model`]. All quantities are in the base (world) frame.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    pub(crate) ntree: usize,
+    pub(crate) n: usize,
+    // Tree-joint positions, velocities, accelerations, torques.
+    pub(crate) qt: Vec<f64>,
+    pub(crate) vt: Vec<f64>,
+    pub(crate) at: Vec<f64>,
+    pub(crate) taut: Vec<f64>,
+    // Kinematics.
+    pub(crate) pose: Vec<Transform<f64>>,
+    pub(crate) s: Vec<Vector6<f64>>,
+    pub(crate) inertia: Vec<Matrix6<f64>>,
+    // Recursions.
+    pub(crate) vel: Vec<Vector6<f64>>,
+    pub(crate) acc: Vec<Vector6<f64>>,
+    pub(crate) force: Vec<Vector6<f64>>,
+    pub(crate) composite: Vec<Matrix6<f64>>,
+    // Derivative terms (Carpentier–Mansard style, world frame).
+    pub(crate) sdot: Vec<Vector6<f64>>,
+    pub(crate) beta: Vec<Vector6<f64>>,
+    pub(crate) momentum: Vec<Vector6<f64>>,
+    pub(crate) inertia_dot: Vec<Matrix6<f64>>,
+    pub(crate) phi: Vec<Vector6<f64>>,
+    pub(crate) gamma: Vec<Vector6<f64>>,
+    pub(crate) row_r: Vec<Vector6<f64>>,
+    pub(crate) row_s: Vec<Vector6<f64>>,
+    // Articulated-body algorithm.
+    pub(crate) art_inertia: Vec<Matrix6<f64>>,
+    pub(crate) art_bias: Vec<Vector6<f64>>,
+    pub(crate) u_vec: Vec<Vector6<f64>>,
+    pub(crate) d_inv: Vec<f64>,
+    pub(crate) u_scalar: Vec<f64>,
+    pub(crate) c_bias: Vec<Vector6<f64>>,
+    // Joint-space matrices, tree size then coordinate size.
+    pub(crate) mass_tree: DMatrix<f64>,
+    pub(crate) dtau_dq_tree: DMatrix<f64>,
+    pub(crate) dtau_dv_tree: DMatrix<f64>,
+    pub(crate) mass: DMatrix<f64>,
+    pub(crate) chol: DMatrix<f64>,
+    pub(crate) minv: DMatrix<f64>,
+    pub(crate) dtau_dq: DMatrix<f64>,
+    pub(crate) dtau_dv: DMatrix<f64>,
+    pub(crate) dqdd_dq: DMatrix<f64>,
+    pub(crate) dqdd_dv: DMatrix<f64>,
+    pub(crate) qdd: DVector<f64>,
+    pub(crate) tmp: DVector<f64>,
+}
+
+impl Workspace {
+    /// Scratch memory for `model`.
+    pub fn new(model: &Model) -> Self {
+        let nt = model.joints.len();
+        let n = model.dof();
+        let v6 = vec![Vector6::zeros(); nt];
+        let m6 = vec![Matrix6::zeros(); nt];
+        Workspace {
+            ntree: nt,
+            n,
+            qt: vec![0.0; nt],
+            vt: vec![0.0; nt],
+            at: vec![0.0; nt],
+            taut: vec![0.0; nt],
+            pose: vec![Transform::identity(); nt],
+            s: v6.clone(),
+            inertia: m6.clone(),
+            vel: v6.clone(),
+            acc: v6.clone(),
+            force: v6.clone(),
+            composite: m6.clone(),
+            sdot: v6.clone(),
+            beta: v6.clone(),
+            momentum: v6.clone(),
+            inertia_dot: m6.clone(),
+            phi: v6.clone(),
+            gamma: v6.clone(),
+            row_r: v6.clone(),
+            row_s: v6.clone(),
+            art_inertia: m6,
+            art_bias: v6.clone(),
+            u_vec: v6.clone(),
+            d_inv: vec![0.0; nt],
+            u_scalar: vec![0.0; nt],
+            c_bias: v6,
+            mass_tree: DMatrix::zeros(nt, nt),
+            dtau_dq_tree: DMatrix::zeros(nt, nt),
+            dtau_dv_tree: DMatrix::zeros(nt, nt),
+            mass: DMatrix::zeros(n, n),
+            chol: DMatrix::zeros(n, n),
+            minv: DMatrix::zeros(n, n),
+            dtau_dq: DMatrix::zeros(n, n),
+            dtau_dv: DMatrix::zeros(n, n),
+            dqdd_dq: DMatrix::zeros(n, n),
+            dqdd_dv: DMatrix::zeros(n, n),
+            qdd: DVector::zeros(n),
+            tmp: DVector::zeros(n),
+        }
+    }
+
+    /// True when this workspace was made for a model of this size.
+    pub(crate) fn fits(&self, model: &Model) -> bool {
+        self.ntree == model.joints.len() && self.n == model.dof()
+    }
+
+    /// `∂q̈/∂q` from the last [`crate::dynamics::derivatives::aba_derivatives`] call.
+    pub fn dqdd_dq(&self) -> &DMatrix<f64> {
+        &self.dqdd_dq
+    }
+
+    /// `∂q̈/∂q̇` from the last derivatives call.
+    pub fn dqdd_dv(&self) -> &DMatrix<f64> {
+        &self.dqdd_dv
+    }
+
+    /// `M⁻¹` (= `∂q̈/∂τ`) from the last derivatives or CRBA-inverse call.
+    pub fn minv(&self) -> &DMatrix<f64> {
+        &self.minv
+    }
+
+    /// `q̈` from the last derivatives call.
+    pub fn qdd(&self) -> &DVector<f64> {
+        &self.qdd
+    }
+
+    /// `∂τ/∂q` (inverse dynamics) from the last RNEA-derivatives call.
+    pub fn dtau_dq(&self) -> &DMatrix<f64> {
+        &self.dtau_dq
+    }
+
+    /// `∂τ/∂q̇` (inverse dynamics, rigid-body terms) from the last RNEA-derivatives call.
+    pub fn dtau_dv(&self) -> &DMatrix<f64> {
+        &self.dtau_dv
+    }
+}
