@@ -1,0 +1,497 @@
+//! Design files: TOML (or JSON, by extension `.json`) describing a model and what to do with it.
+//!
+//! ```toml
+//! name = "two_dof"                 # optional
+//! [model]
+//! kind = "joints"                  # "matrices" | "joints" | "second_order"
+//! d = [1.0, 1.0]                   # viscous damping per joint
+//! b = [5.0, 5.0]                   # torque-to-acceleration gain per joint
+//! state_order = "stacked"          # optional: "stacked" ([q; q̇], default) | "interleaved"
+//! [discretize]
+//! ts = 0.001
+//! method = "zoh"                   # zoh | foh | tustin | euler | backward_euler; prewarp = rad/s
+//! ```
+//!
+//! `kind = "matrices"` takes `A`, `B`, `C`, optional `D` (lists of rows) and `domain =
+//! "continuous"` (default) or `"discrete"` with `ts`. `kind = "second_order"` takes `M0`, `D0`,
+//! optional `K0` (rows) and optional `measured` (joint indices, default all) for
+//! `M0 q̈ + D0 q̇ + K0 q = τ`, giving `A = [[0, I], [−M0⁻¹K0, −M0⁻¹D0]]`, `B = [[0], [M0⁻¹]]`,
+//! `C = [I 0]` (measured rows). The `[observer]` and `[controller]` sections are kept as raw
+//! values for the subcommands that read them. Unknown keys are errors naming the key.
+//!
+//! Every error names the file, the line (when it can be found) and the field, and the CLI exits
+//! with status 2 on it.
+
+use luenberger::discretize::{discretize, Method};
+use luenberger::{ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model};
+use serde::Deserialize;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A design-file problem: where it is and what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileError {
+    /// The file.
+    pub path: PathBuf,
+    /// 1-based line, when known.
+    pub line: Option<usize>,
+    /// 1-based column, when known.
+    pub column: Option<usize>,
+    /// The field at fault, dotted (e.g. `model.A`), when known.
+    pub field: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for FileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.path.display())?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+            if let Some(col) = self.column {
+                write!(f, ":{col}")?;
+            }
+        }
+        write!(f, ": ")?;
+        if let Some(field) = &self.field {
+            write!(f, "field `{field}`: ")?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for FileError {}
+
+/// The whole design file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignFile {
+    /// Optional name of the design.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The model section.
+    pub model: ModelSpec,
+    /// Optional discretization settings.
+    #[serde(default)]
+    pub discretize: Option<DiscretizeSpec>,
+    /// Observer section, read by the `design` subcommands.
+    // Read by the design subcommands added next to `analyze`/`discretize`.
+    #[allow(dead_code)]
+    #[serde(default)]
+    pub observer: Option<toml::Value>,
+    /// Controller section, read by the `design` subcommands.
+    #[allow(dead_code)]
+    #[serde(default)]
+    pub controller: Option<toml::Value>,
+    /// Where the file was read from (not part of the file).
+    #[serde(skip)]
+    pub source: PathBuf,
+    /// The file's text, for locating fields in later errors (not part of the file).
+    #[serde(skip)]
+    pub text: String,
+}
+
+/// The `[model]` section.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ModelSpec {
+    /// Explicit state-space matrices.
+    Matrices(MatricesSpec),
+    /// Per-joint damped double integrators, positions measured (the lesson's sections 4 and 6).
+    Joints(JointsSpec),
+    /// `M0 q̈ + D0 q̇ + K0 q = τ` (the lesson's Problem 5).
+    SecondOrder(SecondOrderSpec),
+}
+
+/// `kind = "matrices"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MatricesSpec {
+    /// State matrix rows.
+    #[serde(rename = "A")]
+    pub a: Vec<Vec<f64>>,
+    /// Input matrix rows.
+    #[serde(rename = "B")]
+    pub b: Vec<Vec<f64>>,
+    /// Output matrix rows.
+    #[serde(rename = "C")]
+    pub c: Vec<Vec<f64>>,
+    /// Feed-through rows (zero when absent).
+    #[serde(rename = "D", default)]
+    pub d: Option<Vec<Vec<f64>>>,
+    /// `"continuous"` (default) or `"discrete"`.
+    #[serde(default)]
+    pub domain: Option<String>,
+    /// Sample time of a discrete model.
+    #[serde(default)]
+    pub ts: Option<f64>,
+}
+
+/// `kind = "joints"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointsSpec {
+    /// Viscous damping per joint (1/s).
+    pub d: Vec<f64>,
+    /// Torque-to-acceleration gain per joint.
+    pub b: Vec<f64>,
+    /// `"stacked"` (default, `[q; q̇]`) or `"interleaved"` (`[q1, q̇1, q2, q̇2, …]`).
+    #[serde(default)]
+    pub state_order: Option<String>,
+}
+
+/// `kind = "second_order"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SecondOrderSpec {
+    /// Inertia matrix rows.
+    #[serde(rename = "M0")]
+    pub m0: Vec<Vec<f64>>,
+    /// Damping matrix rows.
+    #[serde(rename = "D0")]
+    pub d0: Vec<Vec<f64>>,
+    /// Stiffness matrix rows (zero when absent).
+    #[serde(rename = "K0", default)]
+    pub k0: Option<Vec<Vec<f64>>>,
+    /// Measured joint indices (0-based); all joints when absent.
+    #[serde(default)]
+    pub measured: Option<Vec<usize>>,
+}
+
+/// The `[discretize]` section.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiscretizeSpec {
+    /// Sample time in seconds.
+    pub ts: f64,
+    /// Method name (default `"zoh"`).
+    #[serde(default)]
+    pub method: Option<String>,
+    /// Tustin prewarp frequency in rad/s.
+    #[serde(default)]
+    pub prewarp: Option<f64>,
+}
+
+/// Reads and parses a design file (TOML, or JSON when the extension is `.json`).
+///
+/// # Errors
+/// A [`FileError`] naming the file, line and field for unreadable files, syntax errors, missing
+/// or unknown fields and wrong value types.
+pub fn load(path: &Path) -> Result<DesignFile, FileError> {
+    let text = std::fs::read_to_string(path).map_err(|e| FileError {
+        path: path.to_path_buf(),
+        line: None,
+        column: None,
+        field: None,
+        message: format!("cannot read the file: {e}"),
+    })?;
+    parse(path, &text)
+}
+
+/// Parses design-file text; `path` is used for messages and to pick JSON (`.json`) or TOML.
+///
+/// # Errors
+/// As [`load`].
+pub fn parse(path: &Path, text: &str) -> Result<DesignFile, FileError> {
+    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let mut file: DesignFile = if is_json {
+        serde_json::from_str(text).map_err(|e| FileError {
+            path: path.to_path_buf(),
+            line: Some(e.line()).filter(|&l| l > 0),
+            column: Some(e.column()).filter(|&c| c > 0),
+            field: backticked(&e.to_string()),
+            message: e.to_string(),
+        })?
+    } else {
+        toml::from_str(text).map_err(|e| {
+            let (line, column) = e.span().map_or((None, None), |s| {
+                let (l, c) = line_col(text, s.start);
+                (Some(l), Some(c))
+            });
+            FileError {
+                path: path.to_path_buf(),
+                line,
+                column,
+                field: backticked(e.message()),
+                message: e.message().trim().to_string(),
+            }
+        })?
+    };
+    file.source = path.to_path_buf();
+    file.text = text.to_string();
+    Ok(file)
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rfind('\n').map_or(before.len(), |i| before.len() - i - 1) + 1;
+    (line, col)
+}
+
+/// The first name in backticks in a serde message ("unknown field `x`" → `x`).
+fn backticked(msg: &str) -> Option<String> {
+    let start = msg.find('`')? + 1;
+    let len = msg[start..].find('`')?;
+    Some(msg[start..start + len].to_string())
+}
+
+impl DesignFile {
+    /// A [`FileError`] about `section.key`, with the line of that key when it can be found.
+    pub fn error(&self, section: &str, key: &str, message: impl Into<String>) -> FileError {
+        FileError {
+            path: self.source.clone(),
+            line: locate(&self.text, section, key),
+            column: None,
+            field: Some(if section.is_empty() { key.to_string() } else { format!("{section}.{key}") }),
+            message: message.into(),
+        }
+    }
+
+    /// The model the file describes, continuous or discrete.
+    ///
+    /// # Errors
+    /// A [`FileError`] naming the field for matrices of the wrong shape, non-finite numbers,
+    /// mismatched joint lists, a singular `M0`, a bad sample time, …
+    pub fn model(&self) -> Result<Model, FileError> {
+        match &self.model {
+            ModelSpec::Matrices(m) => self.matrices_model(m),
+            ModelSpec::Joints(j) => self.joints_model(j).map(Model::Continuous),
+            ModelSpec::SecondOrder(s) => self.second_order_model(s).map(Model::Continuous),
+        }
+    }
+
+    /// The `[discretize]` settings as a sample time and a method, if the section is present.
+    ///
+    /// # Errors
+    /// A [`FileError`] for an unknown method name or a prewarp given for a method other than Tustin.
+    pub fn discretization(&self) -> Result<Option<(f64, Method)>, FileError> {
+        let Some(spec) = &self.discretize else { return Ok(None) };
+        let mut method: Method = match &spec.method {
+            None => Method::Zoh,
+            Some(name) => name
+                .parse()
+                .map_err(|e: luenberger::Error| self.error("discretize", "method", e.to_string()))?,
+        };
+        if let Some(w) = spec.prewarp {
+            match &mut method {
+                Method::Tustin { prewarp } => *prewarp = Some(w),
+                other => {
+                    return Err(self.error(
+                        "discretize",
+                        "prewarp",
+                        format!(
+                            "a prewarp frequency only applies to method \"tustin\", not \"{}\"",
+                            other.name()
+                        ),
+                    ))
+                }
+            }
+        }
+        Ok(Some((spec.ts, method)))
+    }
+
+    /// The discrete model: the file's own discrete model, or the continuous one discretized with
+    /// the `[discretize]` settings (or with `override_ts_method` when given). `None` for a continuous
+    /// model without discretization settings.
+    ///
+    /// # Errors
+    /// A [`FileError`] for an invalid model, sample time, method or prewarp frequency.
+    pub fn discrete_model(
+        &self,
+        override_ts_method: Option<(f64, Method)>,
+    ) -> Result<Option<DiscreteStateSpace>, FileError> {
+        match self.model()? {
+            Model::Discrete(d) => Ok(Some(d)),
+            Model::Continuous(c) => {
+                let settings = match override_ts_method {
+                    Some(s) => Some(s),
+                    None => self.discretization()?,
+                };
+                let Some((ts, method)) = settings else { return Ok(None) };
+                discretize(&c, ts, method).map(Some).map_err(|e| {
+                    let key = match e {
+                        luenberger::Error::SampleTime(_) => "ts",
+                        luenberger::Error::InvalidArgument { .. } => "prewarp",
+                        _ => "method",
+                    };
+                    self.error("discretize", key, e.to_string())
+                })
+            }
+        }
+    }
+
+    fn matrix(&self, key: &str, rows: &[Vec<f64>]) -> Result<DMatrix<f64>, FileError> {
+        luenberger::serde_rows::from_rows(rows).map_err(|e| self.error("model", key, e))
+    }
+
+    fn model_error(&self, e: luenberger::Error) -> FileError {
+        let key = match &e {
+            luenberger::Error::Shape { what, .. }
+            | luenberger::Error::Empty { what }
+            | luenberger::Error::NonFinite { what, .. } => what.to_string(),
+            luenberger::Error::SampleTime(_) => "ts".to_string(),
+            _ => "kind".to_string(),
+        };
+        self.error("model", &key, e.to_string())
+    }
+
+    fn matrices_model(&self, m: &MatricesSpec) -> Result<Model, FileError> {
+        let a = self.matrix("A", &m.a)?;
+        let b = self.matrix("B", &m.b)?;
+        let c = self.matrix("C", &m.c)?;
+        let d = m.d.as_ref().map(|d| self.matrix("D", d)).transpose()?;
+        match m.domain.as_deref().unwrap_or("continuous") {
+            "continuous" => {
+                if m.ts.is_some() {
+                    return Err(self.error(
+                        "model",
+                        "ts",
+                        "a continuous model has no sample time (set domain = \"discrete\")",
+                    ));
+                }
+                ContinuousStateSpace::new(a, b, c, d).map(Model::Continuous).map_err(|e| self.model_error(e))
+            }
+            "discrete" => {
+                let ts = m.ts.ok_or_else(|| {
+                    self.error("model", "ts", "a discrete model needs its sample time `ts`")
+                })?;
+                DiscreteStateSpace::new(a, b, c, d, ts).map(Model::Discrete).map_err(|e| self.model_error(e))
+            }
+            other => Err(self.error(
+                "model",
+                "domain",
+                format!("unknown domain \"{other}\"; expected \"continuous\" or \"discrete\""),
+            )),
+        }
+    }
+
+    fn joints_model(&self, j: &JointsSpec) -> Result<ContinuousStateSpace, FileError> {
+        let n = j.d.len();
+        if n == 0 {
+            return Err(self.error("model", "d", "needs at least one joint"));
+        }
+        if j.b.len() != n {
+            return Err(self.error(
+                "model",
+                "b",
+                format!("has {} entries but `d` has {n} (one per joint)", j.b.len()),
+            ));
+        }
+        for (key, v) in [("d", &j.d), ("b", &j.b)] {
+            if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                return Err(self.error("model", key, format!("entry {i} is not a finite number ({x})")));
+            }
+        }
+        let interleaved =
+            match j.state_order.as_deref().unwrap_or("stacked") {
+                "stacked" => false,
+                "interleaved" => true,
+                other => return Err(self.error(
+                    "model",
+                    "state_order",
+                    format!(
+                        "unknown state order \"{other}\"; expected \"stacked\" ([q; q̇]) or \"interleaved\""
+                    ),
+                )),
+            };
+        let index = |i: usize| if interleaved { (2 * i, 2 * i + 1) } else { (i, n + i) };
+        let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
+        let mut b = DMatrix::<f64>::zeros(2 * n, n);
+        let mut c = DMatrix::<f64>::zeros(n, 2 * n);
+        for i in 0..n {
+            let (p, v) = index(i);
+            a[(p, v)] = 1.0;
+            a[(v, v)] = -j.d[i];
+            b[(v, i)] = j.b[i];
+            c[(i, p)] = 1.0;
+        }
+        ContinuousStateSpace::new(a, b, c, None).map_err(|e| self.model_error(e))
+    }
+
+    fn second_order_model(&self, s: &SecondOrderSpec) -> Result<ContinuousStateSpace, FileError> {
+        let m0 = self.matrix("M0", &s.m0)?;
+        let d0 = self.matrix("D0", &s.d0)?;
+        let n = m0.nrows();
+        let square = |key: &str, m: &DMatrix<f64>| -> Result<(), FileError> {
+            if m.nrows() != n || m.ncols() != n || n == 0 {
+                return Err(self.error(
+                    "model",
+                    key,
+                    format!("must be {n}x{n} (the size of M0), got {}x{}", m.nrows(), m.ncols()),
+                ));
+            }
+            if let Some(x) = m.iter().find(|x| !x.is_finite()) {
+                return Err(self.error("model", key, format!("has a non-finite entry ({x})")));
+            }
+            Ok(())
+        };
+        square("M0", &m0)?;
+        square("D0", &d0)?;
+        let k0 = match &s.k0 {
+            Some(k) => {
+                let k = self.matrix("K0", k)?;
+                square("K0", &k)?;
+                k
+            }
+            None => DMatrix::zeros(n, n),
+        };
+        let minv = m0.clone().lu().try_inverse().ok_or_else(|| {
+            self.error("model", "M0", "is singular (the inertia matrix must be invertible)")
+        })?;
+        if !minv.iter().all(|x| x.is_finite()) {
+            return Err(self.error("model", "M0", "is singular to working precision"));
+        }
+        let measured: Vec<usize> = s.measured.clone().unwrap_or_else(|| (0..n).collect());
+        if measured.is_empty() {
+            return Err(self.error("model", "measured", "needs at least one measured joint"));
+        }
+        for (k, &i) in measured.iter().enumerate() {
+            if i >= n {
+                return Err(self.error(
+                    "model",
+                    "measured",
+                    format!(
+                        "joint index {i} is out of range (the model has {n} joints, indices 0..{})",
+                        n - 1
+                    ),
+                ));
+            }
+            if measured[..k].contains(&i) {
+                return Err(self.error("model", "measured", format!("joint index {i} is listed twice")));
+            }
+        }
+        let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
+        a.view_mut((0, n), (n, n)).fill_with_identity();
+        a.view_mut((n, 0), (n, n)).copy_from(&(-&minv * &k0));
+        a.view_mut((n, n), (n, n)).copy_from(&(-&minv * &d0));
+        let mut b = DMatrix::<f64>::zeros(2 * n, n);
+        b.view_mut((n, 0), (n, n)).copy_from(&minv);
+        let mut c = DMatrix::<f64>::zeros(measured.len(), 2 * n);
+        for (row, &i) in measured.iter().enumerate() {
+            c[(row, i)] = 1.0;
+        }
+        ContinuousStateSpace::new(a, b, c, None).map_err(|e| self.model_error(e))
+    }
+}
+
+/// 1-based line of `key = …` inside `[section]` (TOML) or of `"key"` (JSON), if present.
+fn locate(text: &str, section: &str, key: &str) -> Option<usize> {
+    let mut current = String::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if let Some(rest) = line.strip_prefix('[') {
+            current = rest.trim_end_matches(']').trim().to_string();
+            continue;
+        }
+        if current == section || (section.is_empty() && current.is_empty()) {
+            if let Some(rest) = line.strip_prefix(key) {
+                if rest.trim_start().starts_with('=') {
+                    return Some(i + 1);
+                }
+            }
+        }
+    }
+    let quoted = format!("\"{key}\"");
+    text.lines().position(|l| l.contains(&quoted)).map(|i| i + 1)
+}

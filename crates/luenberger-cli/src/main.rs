@@ -1,0 +1,81 @@
+//! The `luenberger` command line: `luenberger <command> <design-file>`.
+//!
+//! Exit status: 0 on success, 2 for a bad design file or bad arguments (the message names the
+//! file, line and field), 1 when a computation fails on a valid file.
+#![deny(missing_docs)]
+
+mod commands;
+mod design_file;
+mod report;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// From a robot model to a verified state observer.
+#[derive(Debug, Parser)]
+#[command(name = "luenberger", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Stability, observability (PBH per mode, detectability) and controllability of the model and
+    /// of its discretization.
+    Analyze(commands::analyze::AnalyzeArgs),
+    /// The discretized model (Ad, Bd, Cd, Dd).
+    Discretize(commands::discretize::DiscretizeArgs),
+}
+
+/// Everything a subcommand can fail with, mapped to an exit status.
+#[derive(Debug)]
+pub enum CliError {
+    /// A design-file problem (exit 2).
+    File(design_file::FileError),
+    /// Bad command-line arguments (exit 2).
+    Usage(String),
+    /// A computation failed on valid input (exit 1).
+    Compute(luenberger::Error),
+    /// Output could not be produced (exit 1).
+    Internal(String),
+}
+
+impl From<design_file::FileError> for CliError {
+    fn from(e: design_file::FileError) -> Self {
+        CliError::File(e)
+    }
+}
+
+impl From<luenberger::Error> for CliError {
+    fn from(e: luenberger::Error) -> Self {
+        CliError::Compute(e)
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Analyze(args) => commands::analyze::run(args),
+        Command::Discretize(args) => commands::discretize::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::File(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(CliError::Usage(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(CliError::Compute(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+        Err(CliError::Internal(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}
