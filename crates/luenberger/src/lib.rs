@@ -12,6 +12,7 @@
 pub mod design;
 pub mod error;
 pub mod linalg;
+pub mod pole_placement;
 pub mod serde_rows;
 pub mod state_space;
 pub mod validate;
@@ -21,4 +22,5 @@ pub use design::{
 };
 pub use error::{Error, Result};
 pub use nalgebra::{Complex, DMatrix, DVector};
+pub use pole_placement::{place, PlaceOptions};
 pub use state_space::{ContinuousStateSpace, DiscreteStateSpace, OperatingPoint};

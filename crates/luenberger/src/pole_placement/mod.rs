@@ -1,0 +1,608 @@
+//! Pole placement: a gain `K` with `eig(A − B K)` equal to requested poles, and a report of how
+//! well that worked.
+//!
+//! Sign convention: state feedback `u = −K x`, closed loop `A − B K`. Observer gains follow by
+//! duality (see [`crate::observer`]).
+//!
+//! The methods ([`PlacementMethod`]):
+//! * **Robust** ([`robust`]): eigenstructure assignment in the Kautsky–Nichols–Van Dooren /
+//!   Tits–Yang family. The eigenvector of each pole is chosen inside its admissible subspace so that
+//!   `|det X|` of the unit-column eigenvector matrix grows monotonically, which drives the condition
+//!   number `κ₂(X)` down. Real poles and complex-conjugate pairs; each pole at most rank(B) times.
+//! * **Schur** ([`schur`]): Varga's method on the ordered real Schur form. Places poles of any
+//!   multiplicity and can leave eigenvalues beyond a stability threshold untouched.
+//! * **Ackermann** ([`ackermann`]): single input, numerically poor; a test oracle.
+//! * **Auto**: Robust unless a pole is requested more often than rank(B) (then Schur). Single
+//!   input with distinct poles uses the Robust code path, which for `m = 1` is the direct
+//!   (non-iterative) eigenvector construction, never Ackermann.
+//!
+//! # References
+//! * J. Kautsky, N. K. Nichols, P. Van Dooren, "Robust pole assignment in linear state feedback",
+//!   Int. J. Control 41(5), 1985.
+//! * A. L. Tits, Y. Yang, "Globally convergent algorithms for robust pole assignment by state
+//!   feedback", IEEE TAC 41(10), 1996.
+//! * A. Varga, "A Schur method for pole assignment", IEEE TAC 26(2), 1981.
+
+// Guards are written `!(x > t)` on purpose: a NaN must take the rejecting branch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod ackermann;
+mod assignment;
+mod eigenvectors;
+pub mod robust;
+pub mod schur;
+mod swap;
+
+use crate::design::{PlacementMethod, PlacementReport};
+use crate::error::{Error, Result};
+use crate::{linalg, validate};
+use nalgebra::{Complex, DMatrix};
+use serde::{Deserialize, Serialize};
+use std::str::FromStr;
+
+/// Which time domain a pole set or a stability threshold refers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TimeDomain {
+    /// Continuous time: stable means `Re λ < 0`.
+    Continuous,
+    /// Discrete time: stable means `|λ| < 1`.
+    Discrete,
+}
+
+impl TimeDomain {
+    /// True when `pole` is strictly stable in this domain.
+    pub fn is_stable(self, pole: Complex<f64>) -> bool {
+        match self {
+            TimeDomain::Continuous => pole.re < 0.0,
+            TimeDomain::Discrete => pole.norm() < 1.0,
+        }
+    }
+}
+
+/// Partial placement (Schur method only, as SLICOT SB01BD): eigenvalues of `A` inside the region
+/// `Re λ < alpha` (continuous) or `|λ| < alpha` (discrete) are left where they are; the poles given
+/// to [`place`] replace the others, so their number must equal the number of eigenvalues outside.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PartialPlacement {
+    /// Domain of `alpha`.
+    pub domain: TimeDomain,
+    /// The stability threshold.
+    pub alpha: f64,
+}
+
+impl PartialPlacement {
+    /// True when the eigenvalue is kept (lies inside the threshold region).
+    pub fn keeps(&self, lambda: Complex<f64>) -> bool {
+        match self.domain {
+            TimeDomain::Continuous => lambda.re < self.alpha,
+            TimeDomain::Discrete => lambda.norm() < self.alpha,
+        }
+    }
+}
+
+/// Options of [`place`]. Every tolerance is relative, explicit and reported where it matters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PlaceOptions {
+    /// The algorithm; `Auto` picks as described in the module docs.
+    pub method: PlacementMethod,
+    /// Bound on the sweeps of the Robust iteration (each sweep updates every eigenvector once).
+    /// Hitting it is reported as a warning, not an error.
+    pub max_iterations: usize,
+    /// The Robust iteration stops when a sweep increases `|det X|` by less than this fraction.
+    pub relative_tolerance: f64,
+    /// Singular values of B at or below this are treated as zero when forming the basis of
+    /// range(B). `None`: `max(n, m) · eps · σ_max(B)`.
+    pub rank_tolerance: Option<f64>,
+    /// A mode λ of A counts as uncontrollable when `σ_min([A − λI, B]) ≤ tol · ‖[A, B]‖_F`.
+    pub controllability_tolerance: f64,
+    /// Two requested poles count as the same pole (for multiplicity) when they differ by at most
+    /// this times `max(1, |p|)`; also the matching tolerance between an uncontrollable mode and a
+    /// requested pole.
+    pub multiplicity_tolerance: f64,
+    /// A placed pole farther than this (relative, `|Δ| / max(1, |p|)`) from its request is warned.
+    pub pole_tolerance: f64,
+    /// `κ₂(X)` above this is warned as ill-conditioned.
+    pub condition_warning: f64,
+    /// Partial placement (Schur method only); `None` places all n poles.
+    pub partial: Option<PartialPlacement>,
+}
+
+impl Default for PlaceOptions {
+    fn default() -> Self {
+        PlaceOptions {
+            method: PlacementMethod::Auto,
+            max_iterations: 100,
+            relative_tolerance: 1e-6,
+            rank_tolerance: None,
+            controllability_tolerance: 1e-10,
+            multiplicity_tolerance: 1e-8,
+            pole_tolerance: 1e-8,
+            condition_warning: 1e8,
+            partial: None,
+        }
+    }
+}
+
+impl PlaceOptions {
+    /// Default options with the given method.
+    pub fn with_method(method: PlacementMethod) -> Self {
+        PlaceOptions { method, ..PlaceOptions::default() }
+    }
+
+    fn check(&self) -> Result<()> {
+        let positive = |what: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::InvalidArgument {
+                    what,
+                    value: v.to_string(),
+                    reason: "must be positive and finite".to_string(),
+                })
+            }
+        };
+        if self.max_iterations == 0 {
+            return Err(Error::InvalidArgument {
+                what: "max_iterations",
+                value: "0".to_string(),
+                reason: "must be at least 1".to_string(),
+            });
+        }
+        positive("relative_tolerance", self.relative_tolerance)?;
+        if self.relative_tolerance >= 1.0 {
+            return Err(Error::InvalidArgument {
+                what: "relative_tolerance",
+                value: self.relative_tolerance.to_string(),
+                reason: "must be below 1".to_string(),
+            });
+        }
+        if let Some(t) = self.rank_tolerance {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(Error::InvalidArgument {
+                    what: "rank_tolerance",
+                    value: t.to_string(),
+                    reason: "must be non-negative and finite".to_string(),
+                });
+            }
+        }
+        positive("controllability_tolerance", self.controllability_tolerance)?;
+        positive("multiplicity_tolerance", self.multiplicity_tolerance)?;
+        positive("pole_tolerance", self.pole_tolerance)?;
+        positive("condition_warning", self.condition_warning)?;
+        if let Some(p) = self.partial {
+            if !p.alpha.is_finite() {
+                return Err(Error::InvalidArgument {
+                    what: "partial.alpha",
+                    value: p.alpha.to_string(),
+                    reason: "must be finite".to_string(),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+impl FromStr for PlacementMethod {
+    type Err = Error;
+    fn from_str(name: &str) -> Result<Self> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "auto" => Ok(PlacementMethod::Auto),
+            "robust" => Ok(PlacementMethod::Robust),
+            "schur" | "varga" => Ok(PlacementMethod::Schur),
+            "ackermann" | "acker" => Ok(PlacementMethod::Ackermann),
+            _ => Err(Error::UnknownMethod {
+                what: "pole-placement method",
+                name: name.to_string(),
+                expected: "auto, robust, schur, ackermann".to_string(),
+            }),
+        }
+    }
+}
+
+/// A requested pole after validation: a real pole or the upper member of a conjugate pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum PoleItem {
+    /// A real pole.
+    Real(f64),
+    /// `λ` with `Im λ > 0`; its conjugate is implied.
+    Pair(Complex<f64>),
+}
+
+impl PoleItem {
+    fn value(self) -> Complex<f64> {
+        match self {
+            PoleItem::Real(r) => Complex::new(r, 0.0),
+            PoleItem::Pair(c) => c,
+        }
+    }
+}
+
+/// Imaginary parts at most this times `max(1, |p|)` are rounding noise: the pole is real.
+const REAL_SNAP: f64 = 8.0 * f64::EPSILON;
+/// A conjugate partner may differ from the exact conjugate by this times `max(1, |p|)`.
+const PAIR_TOLERANCE: f64 = 1e-12;
+
+/// Validates a pole list (finite, conjugate pairs complete) and groups it into [`PoleItem`]s.
+pub(crate) fn canonical_poles(poles: &[Complex<f64>]) -> Result<Vec<PoleItem>> {
+    validate::finite_poles(poles)?;
+    let mut items = Vec::with_capacity(poles.len());
+    let mut lower: Vec<(Complex<f64>, bool)> = Vec::new();
+    let mut upper: Vec<Complex<f64>> = Vec::new();
+    for &p in poles {
+        if p.im.abs() <= REAL_SNAP * p.norm().max(1.0) {
+            items.push(PoleItem::Real(p.re));
+        } else if p.im > 0.0 {
+            upper.push(p);
+        } else {
+            lower.push((p, false));
+        }
+    }
+    for p in upper {
+        let tol = PAIR_TOLERANCE * p.norm().max(1.0);
+        let partner = lower
+            .iter_mut()
+            .filter(|(q, used)| !*used && (q.conj() - p).norm() <= tol)
+            .min_by(|(a, _), (b, _)| (a.conj() - p).norm().total_cmp(&(b.conj() - p).norm()));
+        match partner {
+            Some(entry) => {
+                entry.1 = true;
+                // Average the pair so the implied conjugate is exact.
+                let q = entry.0.conj();
+                items.push(PoleItem::Pair(Complex::new(0.5 * (p.re + q.re), 0.5 * (p.im + q.im))));
+            }
+            None => return Err(Error::UnpairedComplexPole { pole: p }),
+        }
+    }
+    if let Some((p, _)) = lower.iter().find(|(_, used)| !*used) {
+        return Err(Error::UnpairedComplexPole { pole: *p });
+    }
+    Ok(items)
+}
+
+/// The largest multiplicity of any pole in the list, with that pole.
+pub(crate) fn max_multiplicity(items: &[PoleItem], tol: f64) -> (Complex<f64>, usize) {
+    let mut best = (Complex::new(0.0, 0.0), 0);
+    for a in items {
+        let va = a.value();
+        let count = items.iter().filter(|b| (b.value() - va).norm() <= tol * va.norm().max(1.0)).count();
+        if count > best.1 {
+            best = (va, count);
+        }
+    }
+    best
+}
+
+/// Expands items into the full pole list (pairs as `λ, λ̄`).
+pub(crate) fn expand(items: &[PoleItem]) -> Vec<Complex<f64>> {
+    let mut out = Vec::new();
+    for it in items {
+        match *it {
+            PoleItem::Real(r) => out.push(Complex::new(r, 0.0)),
+            PoleItem::Pair(c) => {
+                out.push(c);
+                out.push(c.conj());
+            }
+        }
+    }
+    out
+}
+
+/// An orthonormal view of B: `B = U_r Σ_r V_rᵀ` (rank r) and a full orthonormal basis `W` whose
+/// first r columns span range(B).
+pub(crate) struct InputBasis {
+    /// Numerical rank of B.
+    pub rank: usize,
+    /// `U_r` (n x r).
+    pub u_r: DMatrix<f64>,
+    /// `V_r Σ_r⁻¹` (m x r): `K = V_r Σ_r⁻¹ U_rᵀ (A − A_cl)` is the minimum-norm gain.
+    pub v_sinv: DMatrix<f64>,
+    /// Full orthonormal basis (n x n); columns `r..n` span the orthogonal complement of range(B).
+    pub w: DMatrix<f64>,
+}
+
+impl InputBasis {
+    pub(crate) fn new(b: &DMatrix<f64>, rank_tolerance: Option<f64>) -> Result<Self> {
+        let n = b.nrows();
+        let m = b.ncols();
+        let bound = 100 * (n + m).max(1);
+        let svd = nalgebra::SVD::try_new(b.clone(), true, true, f64::EPSILON, bound)
+            .ok_or(Error::NoConvergence { algorithm: "SVD of B", iterations: bound })?;
+        let (u, vt) = match (svd.u.as_ref(), svd.v_t.as_ref()) {
+            (Some(u), Some(vt)) => (u, vt),
+            _ => return Err(Error::NoConvergence { algorithm: "SVD of B", iterations: bound }),
+        };
+        let s = &svd.singular_values;
+        let smax = s.iter().copied().fold(0.0, f64::max);
+        let tol = rank_tolerance.unwrap_or_else(|| linalg::default_rank_tolerance(n, m, smax));
+        let keep: Vec<usize> = (0..s.len()).filter(|&i| s[i] > tol && s[i] > 0.0).collect();
+        let rank = keep.len();
+        let u_r = DMatrix::from_fn(n, rank, |i, j| u[(i, keep[j])]);
+        let v_sinv = DMatrix::from_fn(m, rank, |i, j| vt[(keep[j], i)] / s[keep[j]]);
+        let w = if rank == 0 {
+            DMatrix::identity(n, n)
+        } else {
+            let qr = u_r.clone().qr();
+            let mut qt = DMatrix::identity(n, n);
+            qr.q_tr_mul(&mut qt);
+            qt.transpose()
+        };
+        Ok(InputBasis { rank, u_r, v_sinv, w })
+    }
+
+    /// Minimum-norm `K` with `B K = U_r U_rᵀ (A − A_cl)`, i.e. `A − B K = A_cl` whenever
+    /// `A − A_cl` lies in range(B).
+    pub(crate) fn gain_for(&self, a: &DMatrix<f64>, a_cl: &DMatrix<f64>) -> DMatrix<f64> {
+        &self.v_sinv * (self.u_r.transpose() * (a - a_cl))
+    }
+}
+
+/// What a method hands back to [`place`] before the common report is built.
+pub(crate) struct MethodOutcome {
+    pub gain: DMatrix<f64>,
+    /// κ₂(X) when the method knows its eigenvector matrix (Robust); otherwise measured.
+    pub eigenvector_condition: Option<f64>,
+    pub iterations: usize,
+    pub warnings: Vec<String>,
+    /// Eigenvalues of A left in place (partial placement, or requested uncontrollable modes).
+    pub kept: Vec<Complex<f64>>,
+}
+
+/// Places the eigenvalues of `A − B K` at `poles` and reports how well it went.
+///
+/// Convention: `u = −K x`, closed loop `A − B K`; `K` is `m x n`.
+///
+/// When to use: state-feedback design directly, or observer design through
+/// [`crate::observer::observer_gain`] (duality). The default [`PlaceOptions`] (method `Auto`)
+/// suits almost every problem: Robust minimizes the eigenvector condition number, Schur takes over
+/// when a pole is repeated more than rank(B) times. Use `partial` with the Schur method to move
+/// only the eigenvalues beyond a threshold.
+///
+/// The achieved poles are the eigenvalues of `A − B K` (bounded QR iteration), matched pairwise to
+/// the requested ones by a minimum-cost assignment. `κ₂(X)` is computed from the eigenvector matrix
+/// the Robust method constructs (unit columns); for the other methods from eigenvectors obtained by
+/// back-substitution in the complex Schur form of `A − B K` (unit columns). MIMO gains are not
+/// unique: compare poles, not entries.
+///
+/// # Errors
+/// * [`Error::Shape`], [`Error::Empty`], [`Error::NonFinite`] for malformed `A` or `B`;
+/// * [`Error::PoleCount`] unless `poles.len()` is n (or, with partial placement, the number of
+///   eigenvalues outside the threshold);
+/// * [`Error::NonFinitePole`], [`Error::UnpairedComplexPole`];
+/// * [`Error::PoleMultiplicity`] when Robust is forced and a pole repeats more than rank(B) times;
+/// * [`Error::UncontrollableMode`] when a mode B cannot move is not among the requested poles;
+/// * [`Error::InvalidArgument`] for bad options, Ackermann with several inputs, or partial
+///   placement with a method other than Schur;
+/// * [`Error::NoConvergence`] if an inner eigenvalue/SVD iteration hits its bound;
+///   [`Error::Singular`] if no invertible eigenvector matrix is found.
+///
+/// # Examples
+/// ```
+/// use luenberger::pole_placement::{place, PlaceOptions};
+/// use luenberger::Complex;
+/// use nalgebra::dmatrix;
+/// // Double integrator, poles at -1 +- 1j.
+/// let a = dmatrix![0.0, 1.0; 0.0, 0.0];
+/// let b = dmatrix![0.0; 1.0];
+/// let poles = [Complex::new(-1.0, 1.0), Complex::new(-1.0, -1.0)];
+/// let (k, report) = place(&a, &b, &poles, &PlaceOptions::default())?;
+/// assert!((k[(0, 0)] - 2.0).abs() < 1e-12 && (k[(0, 1)] - 2.0).abs() < 1e-12);
+/// assert!(report.max_relative_pole_error < 1e-12);
+/// # Ok::<(), luenberger::Error>(())
+/// ```
+///
+/// # References
+/// Kautsky, Nichols & Van Dooren (1985); Tits & Yang (1996); Varga (1981) — see the module docs.
+pub fn place(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    poles: &[Complex<f64>],
+    options: &PlaceOptions,
+) -> Result<(DMatrix<f64>, PlacementReport)> {
+    let n = validate::square("A", a)?;
+    validate::finite("A", a)?;
+    validate::non_empty("B", b)?;
+    validate::dims("B", b, Some(n), None, "rows = states of A")?;
+    validate::finite("B", b)?;
+    options.check()?;
+    validate::finite_poles(poles)?;
+    let partial = options.partial;
+    if partial.is_some() && !matches!(options.method, PlacementMethod::Schur) {
+        return Err(Error::InvalidArgument {
+            what: "partial",
+            value: format!("{:?}", options.method),
+            reason: "partial placement needs method Schur".to_string(),
+        });
+    }
+    let expected = match partial {
+        Some(p) => linalg::eigenvalues(a)?.into_iter().filter(|&l| !p.keeps(l)).count(),
+        None => n,
+    };
+    if poles.len() != expected {
+        return Err(Error::PoleCount { expected, actual: poles.len() });
+    }
+    let items = canonical_poles(poles)?;
+    let basis = InputBasis::new(b, options.rank_tolerance)?;
+    let (pole, mult) = max_multiplicity(&items, options.multiplicity_tolerance);
+    let method = match options.method {
+        PlacementMethod::Auto => {
+            if mult > basis.rank.max(1) {
+                PlacementMethod::Schur
+            } else {
+                PlacementMethod::Robust
+            }
+        }
+        m => m,
+    };
+    if method == PlacementMethod::Robust && mult > basis.rank {
+        return Err(Error::PoleMultiplicity {
+            pole,
+            multiplicity: mult,
+            inputs: basis.rank,
+            method: "the Robust method",
+        });
+    }
+    let outcome = match method {
+        PlacementMethod::Robust | PlacementMethod::Auto => robust::place_robust(a, &basis, &items, options),
+        PlacementMethod::Schur => schur::place_schur(a, b, &items, options),
+        PlacementMethod::Ackermann => ackermann::place_ackermann(a, b, &items),
+    };
+    let outcome = match outcome {
+        Ok(o) => o,
+        Err(e @ (Error::Singular { .. } | Error::NoConvergence { .. })) => {
+            check_uncontrollable(a, b, poles, options)?;
+            return Err(e);
+        }
+        Err(e) => return Err(e),
+    };
+    let report = build_report(a, b, poles, method, outcome.clone_meta(), &outcome.gain, options)?;
+    if report.max_relative_pole_error > 1e-6 {
+        // A missed pole is most often an uncontrollable mode; name it if so.
+        check_uncontrollable(a, b, poles, options)?;
+    }
+    Ok((outcome.gain, report))
+}
+
+struct Meta {
+    eigenvector_condition: Option<f64>,
+    iterations: usize,
+    warnings: Vec<String>,
+    kept: Vec<Complex<f64>>,
+}
+
+impl MethodOutcome {
+    fn clone_meta(&self) -> Meta {
+        Meta {
+            eigenvector_condition: self.eigenvector_condition,
+            iterations: self.iterations,
+            warnings: self.warnings.clone(),
+            kept: self.kept.clone(),
+        }
+    }
+}
+
+fn build_report(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    poles: &[Complex<f64>],
+    method: PlacementMethod,
+    meta: Meta,
+    k: &DMatrix<f64>,
+    options: &PlaceOptions,
+) -> Result<PlacementReport> {
+    let a_cl = a - b * k;
+    let eig = linalg::eigenvalues(&a_cl)?;
+    // Kept eigenvalues join the targets so that the matching sees the whole spectrum.
+    let mut targets: Vec<Complex<f64>> = poles.to_vec();
+    targets.extend(meta.kept.iter().copied());
+    let order = assignment::match_poles(&targets, &eig);
+    let achieved: Vec<Complex<f64>> = (0..poles.len()).map(|i| eig[order[i]]).collect();
+    let max_err =
+        poles.iter().zip(&achieved).map(|(p, q)| (p - q).norm() / p.norm().max(1.0)).fold(0.0, f64::max);
+    let kappa = match meta.eigenvector_condition {
+        Some(k) => k,
+        None => eigenvectors::eigenvector_condition(&a_cl)?,
+    };
+    let mut warnings = meta.warnings;
+    if !meta.kept.is_empty() && poles.len() < a.nrows() {
+        warnings.push(format!(
+            "partial placement: {} eigenvalue(s) left untouched: {}",
+            meta.kept.len(),
+            format_poles(&meta.kept)
+        ));
+    }
+    if max_err > options.pole_tolerance {
+        warnings.push(format!(
+            "largest relative pole error {max_err:.3e} exceeds the pole tolerance {:.1e}",
+            options.pole_tolerance
+        ));
+    }
+    if !(kappa <= options.condition_warning) {
+        warnings.push(format!(
+            "ill-conditioned eigenvector matrix: kappa(X) = {kappa:.3e} > {:.1e}; poles are sensitive to perturbations",
+            options.condition_warning
+        ));
+    }
+    Ok(PlacementReport {
+        requested: poles.to_vec(),
+        achieved,
+        max_relative_pole_error: max_err,
+        eigenvector_condition: kappa,
+        gain_norm: k.norm(),
+        iterations: meta.iterations,
+        method,
+        warnings,
+    })
+}
+
+pub(crate) fn format_poles(p: &[Complex<f64>]) -> String {
+    p.iter().map(|z| format_pole(*z)).collect::<Vec<_>>().join(", ")
+}
+
+pub(crate) fn format_pole(z: Complex<f64>) -> String {
+    if z.im == 0.0 {
+        format!("{}", z.re)
+    } else if z.im > 0.0 {
+        format!("{}+{}j", z.re, z.im)
+    } else {
+        format!("{}-{}j", z.re, -z.im)
+    }
+}
+
+/// Fails with [`Error::UncontrollableMode`] at the first eigenvalue of A that the input cannot
+/// move and that is not among the requested poles.
+pub(crate) fn check_uncontrollable(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    poles: &[Complex<f64>],
+    options: &PlaceOptions,
+) -> Result<()> {
+    let scale = (a.norm_squared() + b.norm_squared()).sqrt().max(f64::MIN_POSITIVE);
+    let at = a.transpose();
+    let bt = b.transpose();
+    let mut used = vec![false; poles.len()];
+    for lambda in linalg::eigenvalues(a)? {
+        let sigma = linalg::pbh_sigma_min(&at, &bt, lambda);
+        if sigma > options.controllability_tolerance * scale {
+            continue;
+        }
+        let tol = options.multiplicity_tolerance.max(options.pole_tolerance) * lambda.norm().max(1.0);
+        let hit = (0..poles.len()).find(|&i| !used[i] && (poles[i] - lambda).norm() <= tol.max(1e3 * sigma));
+        match hit {
+            Some(i) => used[i] = true,
+            None => return Err(Error::UncontrollableMode { mode: lambda, sigma_min: sigma }),
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn conjugate_pairs_are_grouped_and_orphans_rejected() {
+        let p = [Complex::new(-1.0, 2.0), Complex::new(-3.0, 0.0), Complex::new(-1.0, -2.0)];
+        let items = canonical_poles(&p).unwrap();
+        assert_eq!(items, vec![PoleItem::Real(-3.0), PoleItem::Pair(Complex::new(-1.0, 2.0))]);
+        let bad = [Complex::new(-1.0, 2.0), Complex::new(-1.0, -2.5)];
+        assert!(matches!(canonical_poles(&bad), Err(Error::UnpairedComplexPole { .. })));
+    }
+
+    #[test]
+    fn method_names_parse() {
+        assert_eq!("Robust".parse::<PlacementMethod>().unwrap(), PlacementMethod::Robust);
+        assert_eq!("varga".parse::<PlacementMethod>().unwrap(), PlacementMethod::Schur);
+        assert!(matches!("knv9".parse::<PlacementMethod>(), Err(Error::UnknownMethod { .. })));
+    }
+
+    #[test]
+    fn input_basis_of_rank_deficient_b() {
+        let b = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 4.0, 4.0]);
+        let basis = InputBasis::new(&b, None).unwrap();
+        assert_eq!(basis.rank, 1);
+        let w = &basis.w;
+        assert!((w.transpose() * w - DMatrix::identity(2, 2)).norm() < 1e-14);
+    }
+}
