@@ -113,6 +113,16 @@ pub enum Error {
         /// The PBH singular value.
         sigma_min: f64,
     },
+    /// A mode the output cannot see is not among the requested observer poles.
+    #[error(
+        "mode {mode} is unobservable (smallest singular value of [A - λI; C] is {sigma_min:e}) and is not among the requested observer poles"
+    )]
+    UnobservableMode {
+        /// The unobservable eigenvalue of A (of Ad for the current form's pair (Ad, C Ad)).
+        mode: Complex<f64>,
+        /// The PBH singular value.
+        sigma_min: f64,
+    },
     /// The pair (A, C) is not observable where observability is required.
     #[error(
         "(A, C) is not observable: rank {rank} of {states} states (smallest singular value {sigma_min:e}, tolerance {tolerance:e})"

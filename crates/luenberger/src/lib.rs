@@ -9,18 +9,24 @@
 //! `x̂[k+1] = Ad x̂[k] + Bd u[k] + L (y[k] − C x̂[k] − D u[k])`; joint-space state order `[q; q̇]`.
 #![deny(missing_docs)]
 
+pub mod closed_loop;
 pub mod design;
 pub mod error;
 pub mod linalg;
+pub mod observer;
 pub mod pole_placement;
 pub mod serde_rows;
+pub mod state_feedback;
 pub mod state_space;
 pub mod validate;
 
+pub use closed_loop::{separation, SeparationReport};
 pub use design::{
     Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport, StateFeedbackDesign,
 };
 pub use error::{Error, Result};
 pub use nalgebra::{Complex, DMatrix, DVector};
-pub use pole_placement::{place, PlaceOptions};
+pub use observer::{deadbeat_observer, faster_poles, observer_gain};
+pub use pole_placement::{place, PlaceOptions, TimeDomain};
+pub use state_feedback::state_feedback;
 pub use state_space::{ContinuousStateSpace, DiscreteStateSpace, OperatingPoint};

@@ -33,6 +33,8 @@ pub mod robust;
 pub mod schur;
 mod swap;
 
+pub(crate) use assignment::match_poles;
+
 use crate::design::{PlacementMethod, PlacementReport};
 use crate::error::{Error, Result};
 use crate::{linalg, validate};
@@ -306,14 +308,8 @@ impl InputBasis {
     pub(crate) fn new(b: &DMatrix<f64>, rank_tolerance: Option<f64>) -> Result<Self> {
         let n = b.nrows();
         let m = b.ncols();
-        let bound = 100 * (n + m).max(1);
-        let svd = nalgebra::SVD::try_new(b.clone(), true, true, f64::EPSILON, bound)
-            .ok_or(Error::NoConvergence { algorithm: "SVD of B", iterations: bound })?;
-        let (u, vt) = match (svd.u.as_ref(), svd.v_t.as_ref()) {
-            (Some(u), Some(vt)) => (u, vt),
-            _ => return Err(Error::NoConvergence { algorithm: "SVD of B", iterations: bound }),
-        };
-        let s = &svd.singular_values;
+        let (u, s, vt) = thin_svd(b)?;
+        let (u, vt) = (&u, &vt);
         let smax = s.iter().copied().fold(0.0, f64::max);
         let tol = rank_tolerance.unwrap_or_else(|| linalg::default_rank_tolerance(n, m, smax));
         let keep: Vec<usize> = (0..s.len()).filter(|&i| s[i] > tol && s[i] > 0.0).collect();
@@ -336,6 +332,29 @@ impl InputBasis {
     pub(crate) fn gain_for(&self, a: &DMatrix<f64>, a_cl: &DMatrix<f64>) -> DMatrix<f64> {
         &self.v_sinv * (self.u_r.transpose() * (a - a_cl))
     }
+}
+
+/// Thin SVD `M = U diag(s) Vᵀ` with descending `s`, returned as `(U, s, Vᵀ)`. Wide matrices are
+/// decomposed through their transpose (nalgebra's vectors for wide inputs are not reliable).
+pub(crate) fn thin_svd(mat: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>, DMatrix<f64>)> {
+    let (r, c) = mat.shape();
+    let bound = 100 * (r + c).max(1);
+    let fail = Error::NoConvergence { algorithm: "singular value decomposition", iterations: bound };
+    let wide = c > r;
+    let work = if wide { mat.transpose() } else { mat.clone() };
+    let svd = nalgebra::SVD::try_new(work, true, true, f64::EPSILON, bound).ok_or(fail.clone())?;
+    let (u, vt) = match (svd.u, svd.v_t) {
+        (Some(u), Some(vt)) => (u, vt),
+        _ => return Err(fail),
+    };
+    let s: Vec<f64> = svd.singular_values.iter().copied().collect();
+    let mut order: Vec<usize> = (0..s.len()).collect();
+    order.sort_by(|&i, &j| s[j].total_cmp(&s[i]));
+    let (u, vt) = if wide { (vt.transpose(), u.transpose()) } else { (u, vt) };
+    let u = DMatrix::from_fn(u.nrows(), order.len(), |i, k| u[(i, order[k])]);
+    let vt = DMatrix::from_fn(order.len(), vt.ncols(), |k, j| vt[(order[k], j)]);
+    let s = order.iter().map(|&k| s[k]).collect();
+    Ok((u, s, vt))
 }
 
 /// What a method hands back to [`place`] before the common report is built.

@@ -250,24 +250,17 @@ fn place_block(st: &mut SchurState, j: usize, g: usize, targets: &[PoleItem], to
             }
             _ => return Err(internal("2x2 block needs a pair or two real poles")),
         };
-        let svd = nalgebra::SVD::try_new(bg.clone(), true, true, f64::EPSILON, 200)
-            .ok_or(Error::NoConvergence { algorithm: "SVD of a 2x2 input block", iterations: 200 })?;
-        let (u, vt) = match (svd.u.as_ref(), svd.v_t.as_ref()) {
-            (Some(u), Some(vt)) => (u.clone(), vt.clone()),
-            _ => return Err(internal("SVD without vectors")),
-        };
-        let s = &svd.singular_values;
-        let s1 = s[0];
-        let s2 = if s.len() > 1 { s[1] } else { 0.0 };
+        let (u, sv, vt) = super::thin_svd(&bg)?;
+        let s1 = sv[0];
+        let s2 = if sv.len() > 1 { sv[1] } else { 0.0 };
         if s1 <= tol {
             let ev = block_eigenvalue(&st.t, j, 2);
             return Err(Error::UncontrollableMode { mode: ev, sigma_min: s1 });
         }
         if s2 > tol.max(1e-8 * s1) {
-            // Full rank: F = B_g⁺ (T_g − M_d).
-            let pinv =
-                svd.pseudo_inverse(tol).map_err(|_| internal("pseudo-inverse of a 2x2 input block"))?;
-            pinv * (&tg - md)
+            // Full rank: F = B_g⁺ (T_g − M_d) = V Σ⁻¹ Uᵀ (T_g − M_d).
+            let sinv = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0 / s1, 1.0 / s2]));
+            vt.rows(0, 2).transpose() * sinv * u.columns(0, 2).transpose() * (&tg - md)
         } else {
             // Rank one: T_g − u gᵀ with Ackermann on the 2x2 pair (T_g, u).
             let u1 = u.column(0).into_owned();
