@@ -57,3 +57,31 @@ pub(crate) fn add<T: Scalar, const N: usize>(a: &[T; N], b: &[T; N]) -> [T; N] {
     }
     out
 }
+
+/// `(acc0, acc1) += m x` with even columns into `acc0` and odd columns into `acc1`: two
+/// independent chains of additions instead of one.
+#[inline(always)]
+pub(crate) fn mv_add_2<T: Scalar, const R: usize, const C: usize>(
+    acc0: &mut [T; R],
+    acc1: &mut [T; R],
+    m: &[[T; R]; C],
+    x: &[T; C],
+) {
+    let mut j = 0;
+    while j + 1 < C {
+        let (x0, x1) = (x[j], x[j + 1]);
+        let (c0, c1) = (&m[j], &m[j + 1]);
+        for i in 0..R {
+            acc0[i] = acc0[i] + c0[i] * x0;
+            acc1[i] = acc1[i] + c1[i] * x1;
+        }
+        j += 2;
+    }
+    if j < C {
+        let xj = x[j];
+        let col = &m[j];
+        for i in 0..R {
+            acc0[i] = acc0[i] + col[i] * xj;
+        }
+    }
+}

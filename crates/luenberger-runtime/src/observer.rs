@@ -1,6 +1,6 @@
 //! The full-order observer: predictor and current forms, operating point built in.
 
-use crate::kernels::{add, mv_add, mv_sub, sub};
+use crate::kernels::{add, mv_add, mv_add_2, mv_sub, sub};
 use crate::scalar::Scalar;
 
 /// A discrete model `x[k+1] = A x[k] + B u[k] (+ drift)`, `y[k] = C x[k] + D u[k]` in deviation
@@ -103,18 +103,14 @@ pub struct Observer<T, const NX: usize, const NU: usize, const NY: usize> {
 impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, NX, NU, NY> {
     /// One observer step with the measurement `y` and the input `u` of the same sample, both raw.
     /// See the type's documentation for the equations of each form.
-    #[inline]
+    // Always inlined: the caller's loop then branches on the form once and keeps the estimate in
+    // registers (4.8 ns instead of 7.5 ns per 2-DOF f64 step here, docs/performance.md).
+    #[inline(always)]
     pub fn update(&mut self, y: &[T; NY], u: &[T; NU]) {
         let yd = sub(y, &self.y0);
         let ud = sub(u, &self.u0);
         match self.form {
-            Form::Predictor => {
-                let mut acc = self.drift;
-                mv_add(&mut acc, &self.f, &self.xhat);
-                mv_add(&mut acc, &self.g, &ud);
-                mv_add(&mut acc, &self.gain, &yd);
-                self.xhat = acc;
-            }
+            Form::Predictor => self.fused_predictor(&yd, &ud),
             Form::Current => {
                 let prev = self.u_applied;
                 self.propagate(&prev);
@@ -148,11 +144,8 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, N
     pub fn predict(&mut self, u: &[T; NU]) {
         let ud = sub(u, &self.u0);
         if self.form == Form::Predictor && self.pending {
-            let mut acc = self.drift;
-            mv_add(&mut acc, &self.f, &self.xhat);
-            mv_add(&mut acc, &self.g, &ud);
-            mv_add(&mut acc, &self.gain, &self.y_pending);
-            self.xhat = acc;
+            let yd = self.y_pending;
+            self.fused_predictor(&yd, &ud);
         } else {
             self.propagate(&ud);
         }
@@ -195,6 +188,21 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, N
             }
         }
         out
+    }
+
+    /// `x̃ ← (Ad − L C) x̃ + (Bd − L D) ũ + L ỹ + w`. The sum runs in three independent chains
+    /// (even and odd columns of the state product, and the input/measurement products, which do
+    /// not depend on the previous step and overlap with it): measured faster than one chain,
+    /// see docs/performance.md.
+    #[inline(always)]
+    fn fused_predictor(&mut self, yd: &[T; NY], ud: &[T; NU]) {
+        let mut acc0 = self.drift;
+        let mut acc1 = [T::ZERO; NX];
+        mv_add_2(&mut acc0, &mut acc1, &self.f, &self.xhat);
+        let mut inputs = [T::ZERO; NX];
+        mv_add(&mut inputs, &self.gain, yd);
+        mv_add(&mut inputs, &self.g, ud);
+        self.xhat = add(&add(&acc0, &acc1), &inputs);
     }
 
     /// `x̃ ← Ad x̃ + Bd ũ + w`.
