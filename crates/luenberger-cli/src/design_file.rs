@@ -63,37 +63,61 @@ impl fmt::Display for FileError {
 impl std::error::Error for FileError {}
 
 /// The whole design file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone)]
 pub struct DesignFile {
     /// Optional name of the design.
-    #[serde(default)]
     pub name: Option<String>,
     /// The model section.
     pub model: ModelSpec,
     /// Optional discretization settings.
-    #[serde(default)]
     pub discretize: Option<DiscretizeSpec>,
     /// Observer section, read by the `design` subcommands.
     // Read by the design subcommands added next to `analyze`/`discretize`.
     #[allow(dead_code)]
-    #[serde(default)]
     pub observer: Option<toml::Value>,
     /// Controller section, read by the `design` subcommands.
     #[allow(dead_code)]
-    #[serde(default)]
     pub controller: Option<toml::Value>,
-    /// Where the file was read from (not part of the file).
-    #[serde(skip)]
+    /// Where the file was read from.
     pub source: PathBuf,
-    /// The file's text, for locating fields in later errors (not part of the file).
-    #[serde(skip)]
+    /// The file's text, for locating fields in later errors.
     pub text: String,
 }
 
-/// The `[model]` section.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+/// The file with the model section of one known kind. Deserializing the whole file into this
+/// (rather than into an internally tagged enum, which buffers the section and loses positions)
+/// keeps the line and column of every error.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Typed<S> {
+    #[serde(default)]
+    name: Option<String>,
+    model: S,
+    #[serde(default)]
+    discretize: Option<DiscretizeSpec>,
+    #[serde(default)]
+    observer: Option<toml::Value>,
+    #[serde(default)]
+    controller: Option<toml::Value>,
+}
+
+/// Only `model.kind`, read first to pick the section's type.
+#[derive(Debug, Deserialize)]
+struct KindOnly {
+    model: KindField,
+}
+
+#[derive(Debug, Deserialize)]
+struct KindField {
+    kind: String,
+}
+
+/// The accepted values of `model.kind`.
+pub const MODEL_KINDS: &str = "\"matrices\", \"joints\", \"second_order\"";
+
+/// The `[model]` section, by `kind`. A new kind adds a variant, a spec struct (with a `kind`
+/// field, as below) and one arm in [`parse`] and [`DesignFile::model`].
+#[derive(Debug, Clone)]
 pub enum ModelSpec {
     /// Explicit state-space matrices.
     Matrices(MatricesSpec),
@@ -107,6 +131,9 @@ pub enum ModelSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MatricesSpec {
+    /// The section's `kind` (already dispatched on).
+    #[allow(dead_code)]
+    pub kind: String,
     /// State matrix rows.
     #[serde(rename = "A")]
     pub a: Vec<Vec<f64>>,
@@ -131,6 +158,9 @@ pub struct MatricesSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JointsSpec {
+    /// The section's `kind` (already dispatched on).
+    #[allow(dead_code)]
+    pub kind: String,
     /// Viscous damping per joint (1/s).
     pub d: Vec<f64>,
     /// Torque-to-acceleration gain per joint.
@@ -144,6 +174,9 @@ pub struct JointsSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SecondOrderSpec {
+    /// The section's `kind` (already dispatched on).
+    #[allow(dead_code)]
+    pub kind: String,
     /// Inertia matrix rows.
     #[serde(rename = "M0")]
     pub m0: Vec<Vec<f64>>,
@@ -194,32 +227,86 @@ pub fn load(path: &Path) -> Result<DesignFile, FileError> {
 /// As [`load`].
 pub fn parse(path: &Path, text: &str) -> Result<DesignFile, FileError> {
     let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    let mut file: DesignFile = if is_json {
-        serde_json::from_str(text).map_err(|e| FileError {
-            path: path.to_path_buf(),
-            line: Some(e.line()).filter(|&l| l > 0),
-            column: Some(e.column()).filter(|&c| c > 0),
-            field: backticked(&e.to_string()),
-            message: e.to_string(),
-        })?
-    } else {
-        toml::from_str(text).map_err(|e| {
-            let (line, column) = e.span().map_or((None, None), |s| {
-                let (l, c) = line_col(text, s.start);
-                (Some(l), Some(c))
-            });
-            FileError {
-                path: path.to_path_buf(),
-                line,
-                column,
-                field: backticked(e.message()),
-                message: e.message().trim().to_string(),
-            }
-        })?
+    let kind = match decode::<KindOnly>(path, text, is_json) {
+        Ok(k) => k.model.kind,
+        // Syntax errors, a missing [model] or kind: report them as the full parse would.
+        Err(e) if e.field.as_deref() != Some("kind") || !e.message.contains("missing") => {
+            return Err(decode::<Typed<toml::Value>>(path, text, is_json).err().unwrap_or(e))
+        }
+        Err(mut e) => {
+            e.field = Some("model.kind".to_string());
+            e.message = format!("missing field `kind` (one of {MODEL_KINDS})");
+            return Err(e);
+        }
     };
-    file.source = path.to_path_buf();
-    file.text = text.to_string();
-    Ok(file)
+    fn build<S>(t: Typed<S>, wrap: fn(S) -> ModelSpec, path: &Path, text: &str) -> DesignFile {
+        DesignFile {
+            name: t.name,
+            model: wrap(t.model),
+            discretize: t.discretize,
+            observer: t.observer,
+            controller: t.controller,
+            source: path.to_path_buf(),
+            text: text.to_string(),
+        }
+    }
+    match kind.as_str() {
+        "matrices" => Ok(build(decode(path, text, is_json)?, ModelSpec::Matrices, path, text)),
+        "joints" => Ok(build(decode(path, text, is_json)?, ModelSpec::Joints, path, text)),
+        "second_order" => Ok(build(decode(path, text, is_json)?, ModelSpec::SecondOrder, path, text)),
+        other => Err(FileError {
+            path: path.to_path_buf(),
+            line: locate(text, "model", "kind"),
+            column: None,
+            field: Some("model.kind".to_string()),
+            message: format!("unknown model kind \"{other}\"; expected one of {MODEL_KINDS}"),
+        }),
+    }
+}
+
+/// Deserializes the whole text as `T`, turning the parser's error into a [`FileError`] with line,
+/// column and (from the message, or from the key on the offending line) the field.
+fn decode<T: serde::de::DeserializeOwned>(path: &Path, text: &str, is_json: bool) -> Result<T, FileError> {
+    let (line, column, message) = if is_json {
+        match serde_json::from_str(text) {
+            Ok(v) => return Ok(v),
+            Err(e) => (Some(e.line()).filter(|&l| l > 0), Some(e.column()).filter(|&c| c > 0), e.to_string()),
+        }
+    } else {
+        match toml::from_str(text) {
+            Ok(v) => return Ok(v),
+            Err(e) => {
+                let (l, c) = e.span().map_or((None, None), |s| {
+                    let (l, c) = line_col(text, s.start);
+                    (Some(l), Some(c))
+                });
+                (l, c, e.message().trim().to_string())
+            }
+        }
+    };
+    let field = backticked(&message).or_else(|| line.and_then(|l| key_on_line(text, l, is_json)));
+    Err(FileError { path: path.to_path_buf(), line, column, field, message })
+}
+
+/// `section.key` of the assignment on 1-based line `line` (TOML), or the quoted key (JSON).
+fn key_on_line(text: &str, line: usize, is_json: bool) -> Option<String> {
+    let raw = text.lines().nth(line.checked_sub(1)?)?;
+    if is_json {
+        return backticked(&raw.replace('"', "`"));
+    }
+    let key = raw.split('=').next()?.trim();
+    if key.is_empty() || key.starts_with('[') || !raw.contains('=') {
+        return None;
+    }
+    let section = text
+        .lines()
+        .take(line)
+        .filter_map(|l| l.trim().strip_prefix('[').map(|r| r.trim_end_matches(']').trim().to_string()))
+        .last();
+    Some(match section {
+        Some(s) => format!("{s}.{key}"),
+        None => key.to_string(),
+    })
 }
 
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
@@ -383,18 +470,19 @@ impl DesignFile {
                 return Err(self.error("model", key, format!("entry {i} is not a finite number ({x})")));
             }
         }
-        let interleaved =
-            match j.state_order.as_deref().unwrap_or("stacked") {
-                "stacked" => false,
-                "interleaved" => true,
-                other => return Err(self.error(
+        let interleaved = match j.state_order.as_deref().unwrap_or("stacked") {
+            "stacked" => false,
+            "interleaved" => true,
+            other => {
+                return Err(self.error(
                     "model",
                     "state_order",
                     format!(
                         "unknown state order \"{other}\"; expected \"stacked\" ([q; q̇]) or \"interleaved\""
                     ),
-                )),
-            };
+                ))
+            }
+        };
         let index = |i: usize| if interleaved { (2 * i, 2 * i + 1) } else { (i, n + i) };
         let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
         let mut b = DMatrix::<f64>::zeros(2 * n, n);

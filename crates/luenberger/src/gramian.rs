@@ -33,7 +33,8 @@ use nalgebra::DMatrix;
 ///
 /// # Errors
 /// Shape/finiteness errors for `A` (square) and `Q` (same size); [`Error::Unstable`] when `A` has an
-/// eigenvalue with `Re λ ≥ 0`; [`Error::NoConvergence`] from the Schur iteration;
+/// eigenvalue with `Re λ ≥ −√eps·max(1, ‖A‖_F)` (a rounding allowance, so that an integrator
+/// computed as `−1e−17` is still rejected); [`Error::NoConvergence`] from the Schur iteration;
 /// [`Error::Singular`] if a block system is singular to working precision.
 ///
 /// # Examples
@@ -51,7 +52,7 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 /// Solves the discrete Lyapunov (Stein) equation `A X Aᵀ − X + Q = 0`; requires `|λ| < 1`.
 ///
 /// # Errors
-/// As [`lyapunov`], with [`Error::Unstable`] for an eigenvalue with `|λ| ≥ 1`.
+/// As [`lyapunov`], with [`Error::Unstable`] for an eigenvalue with `|λ| ≥ 1 − √eps·max(1, ‖A‖_F)`.
 ///
 /// # Examples
 /// ```
@@ -100,8 +101,11 @@ fn solve(a: &DMatrix<f64>, q: &DMatrix<f64>, domain: Domain) -> Result<DMatrix<f
     validate::dims("Q", q, Some(n), Some(n), "same size as A")?;
     validate::finite("Q", q)?;
     let (u, t) = linalg::real_schur(a)?;
+    // A computed eigenvalue at the boundary (an integrator) may land a rounding error inside it;
+    // the same allowance as the observability analysis keeps it out.
+    let allowance = f64::EPSILON.sqrt() * a.iter().map(|x| x * x).sum::<f64>().sqrt().max(1.0);
     for lambda in linalg::eigenvalues(a)? {
-        if !domain.is_stable(lambda, 0.0) {
+        if !domain.is_stable(lambda, allowance) {
             return Err(Error::Unstable { eigenvalue: lambda, requirement: domain.requirement() });
         }
     }

@@ -151,8 +151,11 @@ pub struct AnalysisOptions {
     /// mode seen through a coupling below `√eps` is unobservable for any practical observer.
     pub staircase_tolerance: Option<f64>,
     /// Stability margin for detectability/stabilizability: a hidden mode must satisfy
-    /// `Re λ < −margin` (continuous) or `|λ| < 1 − margin` (discrete). Default 0.
+    /// `Re λ < −(margin + tol)` (continuous) or `|λ| < 1 − (margin + tol)` (discrete). Default 0.
     pub stability_margin: f64,
+    /// The `tol` above: computed eigenvalues carry rounding errors, so an integrator at `λ = 0`
+    /// may come out as `−1e−17` and must not count as stable. Default `√eps·max(1, ‖A‖_F)`.
+    pub stability_tolerance: Option<f64>,
 }
 
 /// Numerical rank of a matrix, with everything it was decided on.
@@ -292,7 +295,8 @@ pub struct ModeReport {
 }
 
 /// PBH test at every eigenvalue of `A` for the pair `(A, C)` (observability form `[λI − A; C]`).
-/// For controllability of `(A, B)` pass `(Aᵀ, Bᵀ)`.
+/// For controllability of `(A, B)` pass `(Aᵀ, Bᵀ)`. `stability_margin` decides each mode's
+/// `stable` flag (include any rounding allowance in it).
 ///
 /// One report per eigenvalue (complex pairs both listed), in the order of the real Schur form.
 ///
@@ -364,6 +368,8 @@ pub struct PairReport {
     pub offending_modes: Vec<Complex<f64>>,
     /// The margin used.
     pub stability_margin: f64,
+    /// The rounding allowance added to the margin (see [`AnalysisOptions::stability_tolerance`]).
+    pub stability_tolerance: f64,
     /// Smallest PBH singular value over all modes: how close the pair is to losing the property.
     pub min_mode_sigma: f64,
     /// Disagreements between the tests, scaling problems, etc.
@@ -447,6 +453,7 @@ fn analyze_pair(
         ("rank tolerance", opts.rank_tolerance),
         ("PBH tolerance", opts.pbh_tolerance),
         ("staircase tolerance", opts.staircase_tolerance),
+        ("stability tolerance", opts.stability_tolerance),
     ] {
         if let Some(t) = t {
             if !(t.is_finite() && t >= 0.0) {
@@ -461,7 +468,11 @@ fn analyze_pair(
     let n = check_pair(a, "C", c, false)?;
     let kalman = obsv(a, c)?;
     let matrix_rank = rank_report(&kalman, n, opts.rank_tolerance);
-    let modes = pbh_modes(a, c, domain, opts.pbh_tolerance, opts.stability_margin)?;
+    let stability_tolerance = opts
+        .stability_tolerance
+        .unwrap_or_else(|| f64::EPSILON.sqrt() * a.iter().map(|x| x * x).sum::<f64>().sqrt().max(1.0));
+    let effective_margin = opts.stability_margin + stability_tolerance;
+    let modes = pbh_modes(a, c, domain, opts.pbh_tolerance, effective_margin)?;
     let stair = staircase_controllability(&a.transpose(), &c.transpose(), opts.staircase_tolerance)?;
     let order = stair.order;
     let hidden_modes = if order < n {
@@ -471,7 +482,7 @@ fn analyze_pair(
         Vec::new()
     };
     let offending_modes: Vec<_> =
-        hidden_modes.iter().copied().filter(|&l| !domain.is_stable(l, opts.stability_margin)).collect();
+        hidden_modes.iter().copied().filter(|&l| !domain.is_stable(l, effective_margin)).collect();
     let min_mode_sigma = modes.iter().map(|m| m.sigma_min).fold(f64::INFINITY, f64::min);
     let (word, weak) = match property {
         Property::Observability => ("observable", "unobservable"),
@@ -510,6 +521,7 @@ fn analyze_pair(
         hidden_modes,
         offending_modes,
         stability_margin: opts.stability_margin,
+        stability_tolerance,
         min_mode_sigma,
         warnings,
     })
