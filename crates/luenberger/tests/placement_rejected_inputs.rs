@@ -153,20 +153,19 @@ fn unobservable_pair_is_named_for_observers() {
 #[test]
 fn bad_options() {
     let (a, b) = car();
-    let mut o = PlaceOptions::default();
-    o.max_iterations = 0;
+    let o = PlaceOptions { max_iterations: 0, ..PlaceOptions::default() };
     assert!(matches!(place(&a, &b, &p4(), &o), Err(Error::InvalidArgument { what: "max_iterations", .. })));
-    let mut o = PlaceOptions::default();
-    o.relative_tolerance = 2.0; // scipy: rtol > 1
+    let o = PlaceOptions { relative_tolerance: 2.0, ..PlaceOptions::default() }; // scipy: rtol > 1
     assert!(matches!(
         place(&a, &b, &p4(), &o),
         Err(Error::InvalidArgument { what: "relative_tolerance", .. })
     ));
-    let mut o = PlaceOptions::default();
-    o.relative_tolerance = f64::NAN;
+    let o = PlaceOptions { relative_tolerance: f64::NAN, ..PlaceOptions::default() };
     assert!(matches!(place(&a, &b, &p4(), &o), Err(Error::InvalidArgument { .. })));
-    let mut o = PlaceOptions::default();
-    o.partial = Some(PartialPlacement { domain: TimeDomain::Continuous, alpha: 0.0 });
+    let o = PlaceOptions {
+        partial: Some(PartialPlacement { domain: TimeDomain::Continuous, alpha: 0.0 }),
+        ..PlaceOptions::default()
+    };
     assert!(matches!(place(&a, &b, &p4(), &o), Err(Error::InvalidArgument { what: "partial", .. })));
     let mut o = PlaceOptions::with_method(PlacementMethod::Schur);
     o.partial = Some(PartialPlacement { domain: TimeDomain::Continuous, alpha: f64::NAN });
