@@ -173,6 +173,7 @@ macro_rules! constructors {
                     u_applied: [0.0; NU],
                     y_pending: [0.0; NY],
                     pending: false,
+                    posterior: false,
                 })
             }
         }

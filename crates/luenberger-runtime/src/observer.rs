@@ -65,6 +65,11 @@ pub enum Form {
 /// * [`Form::Current`]: `update(y[k], u[k])` computes `x̄ = Ad x̃[k−1] + Bd ũ[k−1] + w` with the
 ///   input of the previous call, then `x̃[k] = (I − M C) x̄ + M ỹ − M D ũ[k]`.
 ///
+/// The value given to [`reset`](Self::reset) (and the initial `x0`) is the estimate of the state
+/// at the next measurement, before that measurement is used: the predictor form's `x̂[k|k−1]`,
+/// and the current form's prior `x̄`, so the first current-form `update` after a reset only
+/// corrects.
+///
 /// # Split step
 /// For loops where the command goes out before the next sample arrives:
 /// [`correct`](Self::correct)`(y)` then (compute the command) [`predict`](Self::predict)`(u)`.
@@ -98,6 +103,8 @@ pub struct Observer<T, const NX: usize, const NU: usize, const NY: usize> {
     /// Predictor form: the measurement (deviation) stored by `correct`, used by the next predict.
     pub(crate) y_pending: [T; NY],
     pub(crate) pending: bool,
+    /// Current form: the estimate is `x̂[k|k]` (after a correction) rather than a prediction.
+    pub(crate) posterior: bool,
 }
 
 impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, NX, NU, NY> {
@@ -112,9 +119,12 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, N
         match self.form {
             Form::Predictor => self.fused_predictor(&yd, &ud),
             Form::Current => {
-                let prev = self.u_applied;
-                self.propagate(&prev);
+                if self.posterior {
+                    let prev = self.u_applied;
+                    self.propagate(&prev);
+                }
                 self.apply_correction(&yd, &ud);
+                self.posterior = true;
             }
         }
         self.u_applied = ud;
@@ -135,6 +145,7 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, N
             Form::Current => {
                 let ud = self.u_applied;
                 self.apply_correction(&yd, &ud);
+                self.posterior = true;
             }
         }
     }
@@ -151,6 +162,7 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, N
         }
         self.u_applied = ud;
         self.pending = false;
+        self.posterior = false;
     }
 
     /// The state estimate in raw coordinates (`x0` added back).
@@ -172,6 +184,7 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, N
         self.u_applied = [T::ZERO; NU];
         self.y_pending = [T::ZERO; NY];
         self.pending = false;
+        self.posterior = false;
     }
 
     /// The form this observer runs.
@@ -242,6 +255,7 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, N
             u_applied: cast_vec(&self.u_applied),
             y_pending: cast_vec(&self.y_pending),
             pending: self.pending,
+            posterior: self.posterior,
         }
     }
 }

@@ -120,8 +120,8 @@ fn current_form_exact() {
     let mut obs =
         Observer::<f64, 3, 1, 2>::try_new(Form::Current, &model, &m, &OperatingPoint::origin()).unwrap();
     obs.reset(&[1.0, 2.0, 3.0]);
-    // First update: the held input after reset is u0 = 0, so x̄ = A x̂.
-    let xbar: [i64; 3] = core::array::from_fn(|i| (0..3).map(|j| A[i][j] * [1, 2, 3][j]).sum());
+    // First update after a reset: the reset value is the prior x̄ of this sample.
+    let xbar: [i64; 3] = [1, 2, 3];
     let (u, y) = (4i64, [5i64, 6]);
     let r: [i64; 2] =
         core::array::from_fn(|k| y[k] - (0..3).map(|j| C[k][j] * xbar[j]).sum::<i64>() - D[k] * u);

@@ -165,6 +165,9 @@ pub enum Error {
         /// The iteration bound.
         iterations: usize,
     },
+    /// The no_std runtime refused the deployed data (see `deploy`).
+    #[error("runtime construction failed: {0}")]
+    Runtime(luenberger_runtime::RuntimeError),
 }
 
 /// Result alias of the design library.

@@ -9,10 +9,12 @@
 //! `x̂[k+1] = Ad x̂[k] + Bd u[k] + L (y[k] − C x̂[k] − D u[k])`; joint-space state order `[q; q̇]`.
 #![deny(missing_docs)]
 
+pub mod deploy;
 pub mod design;
 pub mod error;
 pub mod linalg;
 pub mod serde_rows;
+pub mod simulate;
 pub mod state_space;
 pub mod validate;
 
