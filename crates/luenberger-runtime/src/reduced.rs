@@ -1,6 +1,7 @@
 //! Reduced-order observer for the robot case `C = [I 0]` (positions measured, `D = 0`).
 
 use crate::kernels::{mv_add, sub};
+use crate::observer::{cast_cols, cast_vec};
 use crate::scalar::Scalar;
 
 /// A reduced-order (Luenberger / Gopinath) observer for `y = x1` with `x = [x1; x2]`, `x1` the
@@ -105,5 +106,23 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize, const NZ: usi
             }
         }
         self.z = z;
+    }
+
+    /// The same observer in another scalar type, every stored matrix rounded once (products
+    /// formed in the source type).
+    pub fn cast<U: Scalar>(&self) -> ReducedObserver<U, NX, NU, NY, NZ> {
+        ReducedObserver {
+            g: cast_cols(&self.g),
+            f: cast_cols(&self.f),
+            h: cast_cols(&self.h),
+            j: cast_cols(&self.j),
+            c: cast_vec(&self.c),
+            x0: cast_vec(&self.x0),
+            u0: cast_vec(&self.u0),
+            y0: cast_vec(&self.y0),
+            z: cast_vec(&self.z),
+            y_last: cast_vec(&self.y_last),
+            x2hat: cast_vec(&self.x2hat),
+        }
     }
 }
