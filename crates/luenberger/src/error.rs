@@ -181,6 +181,9 @@ pub enum Error {
         /// What was being computed.
         what: &'static str,
     },
+    /// The no_std runtime refused the deployed data (see `deploy`).
+    #[error("runtime construction failed: {0}")]
+    Runtime(luenberger_runtime::RuntimeError),
 }
 
 /// Result alias of the design library.

@@ -10,6 +10,7 @@
 #![deny(missing_docs)]
 
 pub mod closed_loop;
+pub mod deploy;
 pub mod design;
 pub mod discretize;
 pub mod error;
@@ -21,6 +22,7 @@ pub mod observer;
 pub mod pole_placement;
 pub mod serde_rows;
 pub mod state_feedback;
+pub mod simulate;
 pub mod state_space;
 pub mod validate;
 
