@@ -204,6 +204,84 @@ impl<T: RealField + Copy> Inertia<T> {
     }
 }
 
+/// A spatial inertia about the frame origin, in the ten parameters that make sums exact and
+/// products cheap: mass `m`, first moment `h = m c` and rotational inertia about the origin
+/// `I_o = I_c − m [c]×²`. As a matrix, `[[I_o, [h]×], [−[h]×, m 1]]`.
+///
+/// The same shape holds the time derivative `İ = v ×* I − I v×` of a moving inertia (with
+/// `m = 0`), which the derivatives of RNEA sum over subtrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InertiaParams<T: RealField + Copy> {
+    /// Mass.
+    pub mass: T,
+    /// First moment of mass `m c`.
+    pub h: Vector3<T>,
+    /// Rotational inertia about the origin (symmetric).
+    pub io: Matrix3<T>,
+}
+
+impl<T: RealField + Copy> InertiaParams<T> {
+    /// All zeros.
+    pub fn zero() -> Self {
+        InertiaParams { mass: T::zero(), h: Vector3::zeros(), io: Matrix3::zeros() }
+    }
+
+    /// From mass, centre of mass and inertia about the centre of mass.
+    pub fn from_inertia(i: &Inertia<T>) -> Self {
+        let h = i.com * i.mass;
+        let c = skew(&i.com);
+        InertiaParams { mass: i.mass, h, io: i.inertia_com - c * c * i.mass }
+    }
+
+    /// `I x` for a motion `x = [ω; v]`: `[I_o ω + h × v; m v − h × ω]`.
+    #[inline]
+    pub fn mul(&self, x: &Vector6<T>) -> Vector6<T> {
+        let (w, v) = (angular(x), linear(x));
+        spatial(&(self.io * w + self.h.cross(&v)), &(v * self.mass - self.h.cross(&w)))
+    }
+
+    /// Adds another inertia (or inertia derivative) in the same frame.
+    #[inline]
+    pub fn add_assign(&mut self, o: &InertiaParams<T>) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.io += o.io;
+    }
+
+    /// The time derivative `v ×* I − I v×` of this inertia moving with spatial velocity
+    /// `x = [ω; v]`: `ḣ = ω × h + m v`, `İ_o = [ω]× I_o − I_o [ω]× + 2 (h·v) 1 − v hᵀ − h vᵀ`.
+    #[inline]
+    pub fn derivative(&self, x: &Vector6<T>) -> InertiaParams<T> {
+        let (w, v) = (angular(x), linear(x));
+        let sw = skew(&w);
+        let two = T::one() + T::one();
+        let vh = v * self.h.transpose();
+        let io =
+            sw * self.io - self.io * sw + Matrix3::identity() * (two * self.h.dot(&v)) - vh - vh.transpose();
+        InertiaParams { mass: T::zero(), h: w.cross(&self.h) + v * self.mass, io }
+    }
+
+    /// The 6x6 matrix.
+    pub fn matrix(&self) -> Matrix6<T> {
+        let hx = skew(&self.h);
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.io);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-hx));
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&(Matrix3::identity() * self.mass));
+        out
+    }
+}
+
+/// `crf_bar(h)ᵀ x` for a force `h = [n; f]` and motion `x = [ω; v]`: `[n × ω + f × v; f × ω]`
+/// (so that `xᵀ (y ×* h) = yᵀ crf_bar(h)ᵀ x`).
+#[inline]
+pub fn crf_bar_transpose_mul<T: RealField + Copy>(h: &Vector6<T>, x: &Vector6<T>) -> Vector6<T> {
+    let (n, f) = (angular(h), linear(h));
+    let (w, v) = (angular(x), linear(x));
+    spatial(&(n.cross(&w) + f.cross(&v)), &f.cross(&w))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,6 +320,24 @@ mod tests {
         let lhs = body.transformed(&x).matrix() * x.act_motion(&m);
         let rhs = x.act_force(&(body.matrix() * m));
         assert_relative_eq!(lhs, rhs, epsilon = 1e-13);
+    }
+
+    #[test]
+    fn compact_inertia_matches_the_matrix_and_its_derivative() {
+        let body = Inertia {
+            mass: 2.0,
+            com: Vector3::new(0.1, 0.05, -0.2),
+            inertia_com: Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.2, 0.0, 0.02, 0.0, 0.25),
+        };
+        let p = InertiaParams::from_inertia(&body);
+        assert_relative_eq!(p.matrix(), body.matrix(), epsilon = 1e-15);
+        let x = Vector6::new(0.1, -0.7, 0.3, 1.2, 0.4, -0.9);
+        let y = Vector6::new(-0.5, 0.2, 0.8, 0.3, -1.1, 0.6);
+        assert_relative_eq!(p.mul(&y), body.matrix() * y, epsilon = 1e-15);
+        let i6 = body.matrix();
+        let expected = crf(&x) * i6 - i6 * crm(&x);
+        assert_relative_eq!(p.derivative(&x).matrix(), expected, epsilon = 1e-14);
+        assert_relative_eq!(crf_bar_transpose_mul(&y, &x), crf_bar(&y).transpose() * x, epsilon = 1e-15);
     }
 
     #[test]

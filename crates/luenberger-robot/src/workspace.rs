@@ -4,7 +4,7 @@
 //! (the public wrappers that return owned vectors allocate only their result).
 
 use crate::model::Model;
-use crate::spatial::Transform;
+use crate::spatial::{InertiaParams, Transform};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
 /// Scratch memory sized for one [`Model`]. All quantities are in the base (world) frame.
@@ -20,17 +20,17 @@ pub struct Workspace {
     // Kinematics.
     pub(crate) pose: Vec<Transform<f64>>,
     pub(crate) s: Vec<Vector6<f64>>,
-    pub(crate) inertia: Vec<Matrix6<f64>>,
+    pub(crate) inertia: Vec<InertiaParams<f64>>,
     // Recursions.
     pub(crate) vel: Vec<Vector6<f64>>,
     pub(crate) acc: Vec<Vector6<f64>>,
     pub(crate) force: Vec<Vector6<f64>>,
-    pub(crate) composite: Vec<Matrix6<f64>>,
+    pub(crate) composite: Vec<InertiaParams<f64>>,
     // Derivative terms (Carpentier–Mansard style, world frame).
     pub(crate) sdot: Vec<Vector6<f64>>,
     pub(crate) beta: Vec<Vector6<f64>>,
     pub(crate) momentum: Vec<Vector6<f64>>,
-    pub(crate) inertia_dot: Vec<Matrix6<f64>>,
+    pub(crate) inertia_dot: Vec<InertiaParams<f64>>,
     pub(crate) phi: Vec<Vector6<f64>>,
     pub(crate) gamma: Vec<Vector6<f64>>,
     pub(crate) row_r: Vec<Vector6<f64>>,
@@ -49,6 +49,7 @@ pub struct Workspace {
     pub(crate) mass: DMatrix<f64>,
     pub(crate) chol: DMatrix<f64>,
     pub(crate) minv: DMatrix<f64>,
+    pub(crate) linv: DMatrix<f64>,
     pub(crate) dtau_dq: DMatrix<f64>,
     pub(crate) dtau_dv: DMatrix<f64>,
     pub(crate) dqdd_dq: DMatrix<f64>,
@@ -64,6 +65,7 @@ impl Workspace {
         let n = model.dof();
         let v6 = vec![Vector6::zeros(); nt];
         let m6 = vec![Matrix6::zeros(); nt];
+        let p10 = vec![InertiaParams::zero(); nt];
         Workspace {
             ntree: nt,
             n,
@@ -73,15 +75,15 @@ impl Workspace {
             taut: vec![0.0; nt],
             pose: vec![Transform::identity(); nt],
             s: v6.clone(),
-            inertia: m6.clone(),
+            inertia: p10.clone(),
             vel: v6.clone(),
             acc: v6.clone(),
             force: v6.clone(),
-            composite: m6.clone(),
+            composite: p10.clone(),
             sdot: v6.clone(),
             beta: v6.clone(),
             momentum: v6.clone(),
-            inertia_dot: m6.clone(),
+            inertia_dot: p10,
             phi: v6.clone(),
             gamma: v6.clone(),
             row_r: v6.clone(),
@@ -98,6 +100,7 @@ impl Workspace {
             mass: DMatrix::zeros(n, n),
             chol: DMatrix::zeros(n, n),
             minv: DMatrix::zeros(n, n),
+            linv: DMatrix::zeros(n, n),
             dtau_dq: DMatrix::zeros(n, n),
             dtau_dv: DMatrix::zeros(n, n),
             dqdd_dq: DMatrix::zeros(n, n),

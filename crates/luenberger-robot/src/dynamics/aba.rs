@@ -69,8 +69,8 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
         let s = ws.s[k];
         let vel = vp + s * ws.vt[k];
         ws.c_bias[k] = cross_motion(&vp, &s) * ws.vt[k];
-        ws.art_inertia[k] = ws.inertia[k];
-        ws.art_bias[k] = cross_force(&vel, &(ws.inertia[k] * vel));
+        ws.art_inertia[k] = ws.inertia[k].matrix();
+        ws.art_bias[k] = cross_force(&vel, &ws.inertia[k].mul(&vel));
         ws.vel[k] = vel;
     }
     for k in (0..nt).rev() {

@@ -47,12 +47,12 @@ pub(crate) fn crba_in_place(model: &Model, ws: &mut Workspace) {
     for k in (0..nt).rev() {
         if let Some(p) = model.joints[k].parent {
             let c = ws.composite[k];
-            ws.composite[p] += c;
+            ws.composite[p].add_assign(&c);
         }
     }
     ws.mass_tree.fill(0.0);
     for j in 0..nt {
-        let f = ws.composite[j] * ws.s[j];
+        let f = ws.composite[j].mul(&ws.s[j]);
         ws.mass_tree[(j, j)] = ws.s[j].dot(&f);
         let mut i = model.joints[j].parent;
         while let Some(a) = i {
@@ -65,53 +65,48 @@ pub(crate) fn crba_in_place(model: &Model, ws: &mut Workspace) {
     reduce_matrix(model, &ws.mass_tree, &mut ws.mass);
 }
 
-/// Cholesky factorization of `ws.mass` into `ws.chol` (lower) and `ws.minv = M⁻¹`.
+/// Cholesky factorization `M = Uᵀ U` of `ws.mass` (U upper, in `ws.chol`) and `ws.minv = M⁻¹`
+/// as `Xᵀ X` with `X = U⁻ᵀ`. Column-major storage keeps every inner product contiguous.
 pub(crate) fn invert_mass_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
     let n = ws.n;
     ws.chol.copy_from(&ws.mass);
-    let l = &mut ws.chol;
+    let u = ws.chol.as_mut_slice();
     for j in 0..n {
-        let mut d = l[(j, j)];
-        for k in 0..j {
-            d -= l[(j, k)] * l[(j, k)];
+        let (done, rest) = u.split_at_mut(j * n);
+        let col_j = &mut rest[..n];
+        for i in 0..j {
+            // U(i, j) = (M(i, j) − Σ_{k<i} U(k, i) U(k, j)) / U(i, i)
+            let col_i = &done[i * n..i * n + n];
+            let s: f64 = col_i[..i].iter().zip(&col_j[..i]).map(|(a, b)| a * b).sum();
+            col_j[i] = (col_j[i] - s) / col_i[i];
         }
+        let d = col_j[j] - col_j[..j].iter().map(|x| x * x).sum::<f64>();
         // Positive definiteness is a property of the physics, so any non-positive pivot is an error.
         if d.is_nan() || d <= 0.0 || !d.is_finite() {
             let joint = model.coordinate_joint(j).map(|t| t.name.clone()).unwrap_or_default();
             return Err(RobotError::SingularInertia { joint, pivot: d });
         }
-        let djj = d.sqrt();
-        l[(j, j)] = djj;
-        for i in (j + 1)..n {
-            let mut s = l[(i, j)];
-            for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
-            }
-            l[(i, j)] = s / djj;
-        }
-        for i in 0..j {
-            l[(i, j)] = 0.0;
+        col_j[j] = d.sqrt();
+        for x in &mut col_j[j + 1..] {
+            *x = 0.0;
         }
     }
-    // M⁻¹ = L⁻ᵀ L⁻¹: solve column by column into minv.
-    let minv = &mut ws.minv;
+    // X = U⁻ᵀ (lower): column c solves Uᵀ x = e_c by forward substitution; x(i) for i < c is 0.
+    let u = ws.chol.as_slice();
+    let x = ws.linv.as_mut_slice();
     for c in 0..n {
-        // Forward: L y = e_c.
-        for i in 0..n {
-            let mut s = if i == c { 1.0 } else { 0.0 };
-            for k in 0..i {
-                s -= l[(i, k)] * minv[(k, c)];
-            }
-            minv[(i, c)] = s / l[(i, i)];
+        let col = &mut x[c * n..c * n + n];
+        for v in col[..c].iter_mut() {
+            *v = 0.0;
         }
-        // Backward: Lᵀ x = y.
-        for i in (0..n).rev() {
-            let mut s = minv[(i, c)];
-            for k in (i + 1)..n {
-                s -= l[(k, i)] * minv[(k, c)];
-            }
-            minv[(i, c)] = s / l[(i, i)];
+        for i in c..n {
+            let ucol = &u[i * n..i * n + n];
+            let s: f64 = ucol[c..i].iter().zip(&col[c..i]).map(|(a, b)| a * b).sum();
+            let rhs = if i == c { 1.0 } else { 0.0 };
+            col[i] = (rhs - s) / ucol[i];
         }
     }
+    // M⁻¹ = U⁻¹ U⁻ᵀ = Xᵀ X.
+    ws.minv.gemm_tr(1.0, &ws.linv, &ws.linv, 0.0);
     Ok(())
 }

@@ -32,7 +32,7 @@ use super::{
 };
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::{crf_bar, crm, cross_force, cross_motion};
+use crate::spatial::{crf_bar_transpose_mul, cross_force, cross_motion};
 use crate::workspace::Workspace;
 use nalgebra::{DMatrix, DVector, Vector6};
 
@@ -158,13 +158,10 @@ pub(crate) fn rnea_derivatives_in_place(model: &Model, ws: &mut Workspace) {
         ws.beta[k] = cross_motion(&s, &ap) - cross_motion(&vp, &sdot);
         ws.sdot[k] = sdot;
         let i = ws.inertia[k];
-        let h = i * vel;
+        let h = i.mul(&vel);
         ws.momentum[k] = h;
-        ws.force[k] = i * acc + cross_force(&vel, &h);
-        let ci = crm(&vel);
-        // İ = v ×* I − I v× = −(crmᵀ I + I crm).
-        let t = i * ci;
-        ws.inertia_dot[k] = -(t.transpose() + t);
+        ws.force[k] = i.mul(&acc) + cross_force(&vel, &h);
+        ws.inertia_dot[k] = i.derivative(&vel);
         ws.composite[k] = i;
         ws.vel[k] = vel;
         ws.acc[k] = acc;
@@ -174,15 +171,17 @@ pub(crate) fn rnea_derivatives_in_place(model: &Model, ws: &mut Workspace) {
         let (f, h, idot, ic) = (ws.force[k], ws.momentum[k], ws.inertia_dot[k], ws.composite[k]);
         let sdot = ws.sdot[k];
         ws.taut[k] = s.dot(&f);
-        ws.phi[k] = cross_force(&s, &f) + cross_force(&sdot, &h) + idot * sdot - ic * ws.beta[k];
-        ws.gamma[k] = ic * sdot * 2.0 + idot * s + cross_force(&s, &h);
-        ws.row_r[k] = (crf_bar(&h) + idot).transpose() * s;
-        ws.row_s[k] = ic * s;
+        let idot_s = idot.mul(&s);
+        ws.phi[k] = cross_force(&s, &f) + cross_force(&sdot, &h) + idot.mul(&sdot) - ic.mul(&ws.beta[k]);
+        ws.gamma[k] = ic.mul(&sdot) * 2.0 + idot_s + cross_force(&s, &h);
+        // İᶜ is symmetric, so its transpose product is idot_s.
+        ws.row_r[k] = crf_bar_transpose_mul(&h, &s) + idot_s;
+        ws.row_s[k] = ic.mul(&s);
         if let Some(p) = model.joints[k].parent {
             ws.force[p] += f;
             ws.momentum[p] += h;
-            ws.inertia_dot[p] += idot;
-            ws.composite[p] += ic;
+            ws.inertia_dot[p].add_assign(&idot);
+            ws.composite[p].add_assign(&ic);
         }
     }
     let (dq, dv) = (&mut ws.dtau_dq_tree, &mut ws.dtau_dv_tree);

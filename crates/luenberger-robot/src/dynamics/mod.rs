@@ -17,7 +17,7 @@ pub mod rnea;
 
 use crate::error::{Result, RobotError};
 use crate::model::Model;
-use crate::spatial::{spatial, Transform};
+use crate::spatial::{spatial, InertiaParams, Transform};
 use crate::workspace::Workspace;
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
@@ -97,7 +97,7 @@ pub(crate) fn kinematics(model: &Model, ws: &mut Workspace) {
         };
         let pose = parent.compose(&j.placement).compose(&j.motion(ws.qt[k]));
         ws.s[k] = pose.act_motion(&j.subspace_local());
-        ws.inertia[k] = j.inertia.transformed(&pose).matrix();
+        ws.inertia[k] = InertiaParams::from_inertia(&j.inertia.transformed(&pose));
         ws.pose[k] = pose;
     }
 }

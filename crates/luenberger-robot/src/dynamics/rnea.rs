@@ -72,7 +72,7 @@ pub(crate) fn rnea_in_place(model: &Model, ws: &mut Workspace, a0: &Vector6<f64>
         let vel = vp + s * ws.vt[k];
         let acc = ap + s * ws.at[k] + cross_motion(&vp, &s) * ws.vt[k];
         let i = &ws.inertia[k];
-        ws.force[k] = i * acc + cross_force(&vel, &(i * vel));
+        ws.force[k] = i.mul(&acc) + cross_force(&vel, &i.mul(&vel));
         ws.vel[k] = vel;
         ws.acc[k] = acc;
     }
