@@ -18,6 +18,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     };
     let lock_fingers = args.iter().any(|a| a == "--lock-fingers");
+    let derivatives_only = args.iter().any(|a| a == "--derivatives-only");
     let repeat: usize = args
         .iter()
         .position(|a| a == "--repeat")
@@ -67,8 +68,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let deriv_ns = t.elapsed().as_secs_f64() * 1e9 / (repeat * count) as f64;
+    let lin_repeat = if derivatives_only { 0 } else { (repeat / 4).max(1) };
     let t = Instant::now();
-    for _ in 0..(repeat / 4).max(1) {
+    for _ in 0..lin_repeat {
         for k in 0..count {
             let o = LinearizeOptions {
                 qd0: Some(vs[k].clone()),
@@ -79,7 +81,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             checksum += lin.system.a()[(model.dof(), 0)];
         }
     }
-    let lin_ns = t.elapsed().as_secs_f64() * 1e9 / ((repeat / 4).max(1) * count) as f64;
+    let lin_ns = t.elapsed().as_secs_f64() * 1e9 / (lin_repeat * count).max(1) as f64;
     println!(
         "{{\"dof\": {}, \"configurations\": {count}, \"repeat\": {repeat}, \"aba_derivatives_ns\": {deriv_ns:.1}, \
          \"linearize_ns\": {lin_ns:.1}, \"urdf_load_us\": {load_us:.1}, \"checksum\": {checksum:e}}}",

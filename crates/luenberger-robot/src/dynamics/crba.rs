@@ -106,7 +106,36 @@ pub(crate) fn invert_mass_in_place(model: &Model, ws: &mut Workspace) -> Result<
             col[i] = (rhs - s) / ucol[i];
         }
     }
-    // M⁻¹ = U⁻¹ U⁻ᵀ = Xᵀ X.
-    ws.minv.gemm_tr(1.0, &ws.linv, &ws.linv, 0.0);
+    // M⁻¹ = U⁻¹ U⁻ᵀ = Xᵀ X: entry (i, j) is the dot product of columns i and j of X, which
+    // are zero above the diagonal, so only rows max(i, j).. contribute.
+    let x = ws.linv.as_slice();
+    for j in 0..n {
+        for i in 0..=j {
+            let (ci, cj) = (&x[i * n..i * n + n], &x[j * n..j * n + n]);
+            let s: f64 = ci[j..].iter().zip(&cj[j..]).map(|(a, b)| a * b).sum();
+            ws.minv[(i, j)] = s;
+            ws.minv[(j, i)] = s;
+        }
+    }
     Ok(())
+}
+
+/// `out = alpha · a · b` for square column-major matrices of equal size, without allocating
+/// (nalgebra's general gemm may allocate packing buffers; these matrices are small).
+pub(crate) fn small_matmul(alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    let (a, b) = (a.as_slice(), b.as_slice());
+    let o = out.as_mut_slice();
+    for j in 0..n {
+        let bj = &b[j * n..j * n + n];
+        let oj = &mut o[j * n..j * n + n];
+        oj.iter_mut().for_each(|x| *x = 0.0);
+        for (k, &bkj) in bj.iter().enumerate() {
+            let ak = &a[k * n..k * n + n];
+            for (x, &aik) in oj.iter_mut().zip(ak) {
+                *x += aik * bkj;
+            }
+        }
+        oj.iter_mut().for_each(|x| *x *= alpha);
+    }
 }

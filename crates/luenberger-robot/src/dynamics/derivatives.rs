@@ -24,7 +24,7 @@
 //! J. Carpentier and N. Mansard, "Analytical derivatives of rigid body dynamics algorithms",
 //! Robotics: Science and Systems, 2018.
 
-use super::crba::{crba_in_place, invert_mass_in_place};
+use super::crba::{crba_in_place, invert_mass_in_place, small_matmul};
 use super::rnea::rnea_in_place;
 use super::{
     base_acceleration, check_vector, check_workspace, expand_positions, expand_rates, kinematics,
@@ -126,8 +126,8 @@ pub fn aba_derivatives(
             ws.dtau_dv[(i, i)] += viscous(model, i);
         }
     }
-    ws.dqdd_dq.gemm(-1.0, &ws.minv, &ws.dtau_dq, 0.0);
-    ws.dqdd_dv.gemm(-1.0, &ws.minv, &ws.dtau_dv, 0.0);
+    small_matmul(-1.0, &ws.minv, &ws.dtau_dq, &mut ws.dqdd_dq);
+    small_matmul(-1.0, &ws.minv, &ws.dtau_dv, &mut ws.dqdd_dv);
     Ok(())
 }
 
