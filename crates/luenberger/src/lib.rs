@@ -21,8 +21,8 @@ pub mod observability;
 pub mod observer;
 pub mod pole_placement;
 pub mod serde_rows;
-pub mod state_feedback;
 pub mod simulate;
+pub mod state_feedback;
 pub mod state_space;
 pub mod validate;
 
