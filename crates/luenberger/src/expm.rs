@@ -145,8 +145,12 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     let d6 = n6.powf(1.0 / 6.0);
     // ‖A⁸‖₁ and ‖A¹⁰‖₁ by Hager/Higham 1-norm estimation through matrix-vector products (as
     // Al-Mohy & Higham do), capped by the submultiplicative bounds from the powers we have.
-    let n8 = norm1_estimate(&[&a4, &a4]).min(n4 * n4).min(n6 * n2);
-    let n10 = norm1_estimate(&[&a6, &a4]).min(n6 * n4);
+    // The estimates are only run when the cheap bounds leave the decision open.
+    let n8_bound = (n4 * n4).min(n6 * n2);
+    let n10_bound = (n6 * n4).min(n4 * n4 * n2);
+    let bounds_decide = d6.max(n8_bound.powf(0.125)) <= THETA7;
+    let n8 = if bounds_decide { n8_bound } else { norm1_estimate(&[&a4, &a4]).min(n8_bound) };
+    let n10 = if bounds_decide { n10_bound } else { norm1_estimate(&[&a6, &a4]).min(n10_bound) };
     let d8 = n8.powf(0.125);
     let d10 = n10.powf(0.1);
     let eta3 = d6.max(d8);
@@ -219,21 +223,23 @@ fn norm1_estimate(factors: &[&DMatrix<f64>]) -> f64 {
 
 /// `‖ |A|^p ‖₁` for the few `p` that the `ℓ` correction needs, by `v ← v |A|` products (the 1-norm of
 /// a non-negative matrix is `max(1ᵀ M)`), so it costs `O(p n²)` instead of matrix products.
-struct AbsPowerNorms {
-    abs_t: DMatrix<f64>,
+struct AbsPowerNorms<'a> {
+    a: &'a DMatrix<f64>,
+    abs_t: std::cell::OnceCell<DMatrix<f64>>,
 }
 
-impl AbsPowerNorms {
-    fn new(a: &DMatrix<f64>) -> Self {
-        AbsPowerNorms { abs_t: a.map(f64::abs).transpose() }
+impl<'a> AbsPowerNorms<'a> {
+    fn new(a: &'a DMatrix<f64>) -> Self {
+        AbsPowerNorms { a, abs_t: std::cell::OnceCell::new() }
     }
 
     fn norm_of_power(&self, p: usize) -> f64 {
-        let n = self.abs_t.nrows();
+        let abs_t = self.abs_t.get_or_init(|| self.a.map(f64::abs).transpose());
+        let n = abs_t.nrows();
         let mut v = nalgebra::DVector::<f64>::from_element(n, 1.0);
         let mut w = nalgebra::DVector::<f64>::zeros(n);
         for _ in 0..p {
-            w.gemv(1.0, &self.abs_t, &v, 0.0);
+            w.gemv(1.0, abs_t, &v, 0.0);
             std::mem::swap(&mut v, &mut w);
         }
         v.max()
@@ -253,6 +259,11 @@ fn ell(abs_powers: &AbsPowerNorms, one_norm: f64, m: usize, s: u32) -> u32 {
         c /= k as f64;
     }
     let scale = 2f64.powi(-(s as i32));
+    // ‖|A|^p‖₁ ≤ ‖A‖₁^p, so α ≤ c ‖2^-s A‖₁^{2m}: when that is already below u, ℓ = 0 without the
+    // p matrix-vector products (the common case after scaling).
+    if c * (one_norm * scale).powi(2 * m as i32) <= f64::EPSILON / 2.0 {
+        return 0;
+    }
     let num = abs_powers.norm_of_power(p) * scale.powi(p as i32);
     let den = one_norm * scale;
     if !(num > 0.0 && den > 0.0) {
@@ -326,10 +337,9 @@ fn pade13_scaled(
 /// (this matters for small `‖A‖`, where `r ≈ I + A`), then `s` squarings.
 fn solve_and_square(u: DMatrix<f64>, v: DMatrix<f64>, s: u32) -> Result<DMatrix<f64>> {
     let n = u.nrows();
-    let q = v - &u;
-    let lu = q.lu();
-    let mut r =
-        lu.solve(&u).ok_or(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 })?;
+    let q = &v - &u;
+    let mut r = crate::lu_blocked::solve(q, u)
+        .ok_or(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 })?;
     r *= 2.0;
     for i in 0..n {
         r[(i, i)] += 1.0;

@@ -15,6 +15,7 @@ pub mod error;
 pub mod expm;
 pub mod gramian;
 pub mod linalg;
+mod lu_blocked;
 pub mod observability;
 pub mod serde_rows;
 pub mod state_space;

@@ -1,0 +1,169 @@
+//! Blocked LU with partial pivoting and the matching multi-right-hand-side solve, for `expm`'s
+//! `(V − U) R = 2U` step. nalgebra's LU is unblocked (matrix-vector work), which made the solve
+//! dominate `expm` from n ≈ 30 on; here the trailing updates and the block triangular solves are
+//! matrix products, which nalgebra hands to `matrixmultiply`'s cache-blocked SIMD kernels.
+//!
+//! Right-looking algorithm (Golub & Van Loan, *Matrix Computations*, 4th ed., Algorithm 3.4.2), block
+//! width [`BLOCK`]; for n ≤ BLOCK it is the classic unblocked algorithm.
+
+use nalgebra::DMatrix;
+
+/// Panel width: wide enough for the products to run at speed, narrow enough that the unblocked
+/// panel work stays a small share.
+const BLOCK: usize = 48;
+
+/// Solves `Q X = R` by LU with partial pivoting; `None` when a pivot is exactly zero (singular).
+pub(crate) fn solve(mut q: DMatrix<f64>, mut r: DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = q.nrows();
+    let mut perm: Vec<usize> = (0..n).collect();
+    let mut k0 = 0;
+    while k0 < n {
+        let kb = BLOCK.min(n - k0);
+        let k1 = k0 + kb;
+        // Unblocked factorization of the panel q[k0.., k0..k1], swapping whole rows.
+        for j in k0..k1 {
+            let mut p = j;
+            let mut best = q[(j, j)].abs();
+            for i in j + 1..n {
+                let v = q[(i, j)].abs();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            if best == 0.0 || !best.is_finite() {
+                return None;
+            }
+            if p != j {
+                q.swap_rows(p, j);
+                perm.swap(p, j);
+            }
+            let pivot = q[(j, j)];
+            for i in j + 1..n {
+                q[(i, j)] /= pivot;
+            }
+            for c in j + 1..k1 {
+                let ujc = q[(j, c)];
+                if ujc != 0.0 {
+                    for i in j + 1..n {
+                        let lij = q[(i, j)];
+                        q[(i, c)] -= lij * ujc;
+                    }
+                }
+            }
+        }
+        if k1 < n {
+            // U12 = L11⁻¹ A12 (unit lower triangular), column by column of A12.
+            let l11 = q.view((k0, k0), (kb, kb)).clone_owned();
+            let data = q.as_mut_slice();
+            for c in k1..n {
+                forward_unit(&l11, &mut data[c * n + k0..c * n + k1]);
+            }
+            // A22 -= L21 U12: the bulk of the work, as one matrix product.
+            let l21 = q.view((k1, k0), (n - k1, kb)).clone_owned();
+            let u12 = q.view((k0, k1), (kb, n - k1)).clone_owned();
+            q.view_mut((k1, k1), (n - k1, n - k1)).gemm(-1.0, &l21, &u12, 1.0);
+        }
+        k0 = k1;
+    }
+    // Apply the row permutation to R.
+    let nrhs = r.ncols();
+    let mut pr = DMatrix::<f64>::zeros(n, nrhs);
+    for (i, &p) in perm.iter().enumerate() {
+        pr.set_row(i, &r.row(p));
+    }
+    r = pr;
+    // Forward substitution L Y = P R, block by block.
+    let mut k0 = 0;
+    while k0 < n {
+        let kb = BLOCK.min(n - k0);
+        let k1 = k0 + kb;
+        let l11 = q.view((k0, k0), (kb, kb)).clone_owned();
+        let data = r.as_mut_slice();
+        for c in 0..nrhs {
+            forward_unit(&l11, &mut data[c * n + k0..c * n + k1]);
+        }
+        if k1 < n {
+            let l21 = q.view((k1, k0), (n - k1, kb)).clone_owned();
+            let y1 = r.rows(k0, kb).clone_owned();
+            r.rows_mut(k1, n - k1).gemm(-1.0, &l21, &y1, 1.0);
+        }
+        k0 = k1;
+    }
+    // Back substitution U X = Y, blocks from the bottom.
+    let mut k1 = n;
+    while k1 > 0 {
+        let kb = BLOCK.min(k1);
+        let k0 = k1 - kb;
+        let u11 = q.view((k0, k0), (kb, kb)).clone_owned();
+        let data = r.as_mut_slice();
+        for c in 0..nrhs {
+            backward(&u11, &mut data[c * n + k0..c * n + k1]);
+        }
+        if k0 > 0 {
+            let u01 = q.view((0, k0), (k0, kb)).clone_owned();
+            let x1 = r.rows(k0, kb).clone_owned();
+            r.rows_mut(0, k0).gemm(-1.0, &u01, &x1, 1.0);
+        }
+        k1 = k0;
+    }
+    Some(r)
+}
+
+/// `x ← L⁻¹ x` for the unit lower triangle of the square block `l` (column-oriented, contiguous).
+fn forward_unit(l: &DMatrix<f64>, x: &mut [f64]) {
+    let k = l.nrows();
+    let data = l.as_slice();
+    for j in 0..k {
+        let xj = x[j];
+        if xj != 0.0 {
+            let col = &data[j * k + j + 1..(j + 1) * k];
+            for (xi, lij) in x[j + 1..k].iter_mut().zip(col) {
+                *xi -= lij * xj;
+            }
+        }
+    }
+}
+
+/// `x ← U⁻¹ x` for the upper triangle (with diagonal) of the square block `u`.
+fn backward(u: &DMatrix<f64>, x: &mut [f64]) {
+    let k = u.nrows();
+    let data = u.as_slice();
+    for j in (0..k).rev() {
+        let xj = x[j] / data[j * k + j];
+        x[j] = xj;
+        if xj != 0.0 {
+            let col = &data[j * k..j * k + j];
+            for (xi, uij) in x[..j].iter_mut().zip(col) {
+                *xi -= uij * xj;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_nalgebra_lu_on_random_systems_across_block_boundaries() {
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for n in [1usize, 3, 47, 48, 49, 100, 130] {
+            let q = DMatrix::from_fn(n, n, |_, _| next());
+            let r = DMatrix::from_fn(n, 5, |_, _| next());
+            let x = solve(q.clone(), r.clone()).unwrap();
+            let resid = (&q * &x - &r).amax();
+            assert!(resid < 1e-10, "n = {n}: residual {resid:e}");
+        }
+    }
+
+    #[test]
+    fn exactly_singular_is_none() {
+        let q = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]);
+        assert!(solve(q, DMatrix::identity(2, 2)).is_none());
+    }
+}
