@@ -10,7 +10,7 @@ use nalgebra::DMatrix;
 
 /// Panel width: wide enough for the products to run at speed, narrow enough that the unblocked
 /// panel work stays a small share.
-const BLOCK: usize = 48;
+const BLOCK: usize = 24;
 
 /// Solves `Q X = R` by LU with partial pivoting; `None` when a pivot is exactly zero (singular).
 pub(crate) fn solve(mut q: DMatrix<f64>, mut r: DMatrix<f64>) -> Option<DMatrix<f64>> {
@@ -38,16 +38,20 @@ pub(crate) fn solve(mut q: DMatrix<f64>, mut r: DMatrix<f64>) -> Option<DMatrix<
                 q.swap_rows(p, j);
                 perm.swap(p, j);
             }
-            let pivot = q[(j, j)];
-            for i in j + 1..n {
-                q[(i, j)] /= pivot;
+            // Scale the pivot column and update the rest of the panel, on contiguous columns.
+            let data = q.as_mut_slice();
+            let pivot = data[j * n + j];
+            for x in &mut data[j * n + j + 1..(j + 1) * n] {
+                *x /= pivot;
             }
+            let (left, right) = data.split_at_mut((j + 1) * n);
+            let lcol = &left[j * n + j + 1..(j + 1) * n];
             for c in j + 1..k1 {
-                let ujc = q[(j, c)];
+                let col = &mut right[(c - j - 1) * n..(c - j) * n];
+                let ujc = col[j];
                 if ujc != 0.0 {
-                    for i in j + 1..n {
-                        let lij = q[(i, j)];
-                        q[(i, c)] -= lij * ujc;
+                    for (x, l) in col[j + 1..].iter_mut().zip(lcol) {
+                        *x -= l * ujc;
                     }
                 }
             }
