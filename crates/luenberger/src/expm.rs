@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 /// What the exponential did: Padé degree, number of squarings and the 1-norm of the input.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ExpmInfo {
-    /// Degree `m` of the diagonal Padé approximant used (0 for the 1x1 and zero-matrix shortcuts).
+    /// Degree `m` of the diagonal Padé approximant used (0 for the 1x1, zero and diagonal shortcuts).
     pub pade_degree: usize,
     /// Number of squarings `s` (the input was scaled by `2^-s`).
     pub squarings: u32,
@@ -45,6 +45,10 @@ const THETA5: f64 = 2.539_398_330_063_23e-1;
 const THETA7: f64 = 9.504_178_996_162_932e-1;
 const THETA9: f64 = 2.097_847_961_257_068e0;
 const THETA13: f64 = 4.25;
+
+/// Bound on the squarings: `2^-s ‖A‖` reaches `θ_13` for every finite `‖A‖ < 2^1024` with
+/// `s ≤ 1024`, and `ℓ` adds fewer than 100 more.
+const MAX_SQUARINGS: u32 = 1200;
 
 const B3: [f64; 4] = [120.0, 60.0, 12.0, 1.0];
 const B5: [f64; 6] = [30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0];
@@ -121,12 +125,27 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     if one_norm == 0.0 {
         return Ok((DMatrix::identity(n, n), info(0, 0)));
     }
+    if (0..n).all(|j| (0..n).all(|i| i == j || a[(i, j)] == 0.0)) {
+        // Diagonal: exact entrywise; squaring would lose ~s·eps on the small diagonal entries.
+        let e = DMatrix::from_fn(n, n, |i, j| if i == j { a[(i, i)].exp() } else { 0.0 });
+        return finite_result(e).map(|e| (e, info(0, 0)));
+    }
+    if !one_norm.is_finite() {
+        // Entries near f64::MAX: the norm already overflows, and so would any e^A worth computing.
+        return Err(Error::Overflow { what: "matrix exponential (the 1-norm of A overflows)" });
+    }
 
     let ident = DMatrix::<f64>::identity(n, n);
     let a2 = a * a;
     let a4 = &a2 * &a2;
     let n2 = norm1(&a2);
     let n4 = norm1(&a4);
+    let overflow = || Error::Overflow { what: "matrix exponential (the powers of A overflow)" };
+    if !(n2.is_finite() && n4.is_finite()) {
+        // ‖A‖ beyond ~1e77: e^A cannot be represented either (or A is nilpotent-like with
+        // astronomically large entries, which the Padé step could not resolve in f64 anyway).
+        return Err(overflow());
+    }
     let d4 = n4.powf(0.25);
     // ‖A⁶‖ ≤ ‖A⁴‖‖A²‖: an upper bound keeps the choice safe without forming A⁶ yet.
     let d6_bound = (n4 * n2).powf(1.0 / 6.0);
@@ -142,6 +161,9 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     }
     let a6 = &a4 * &a2;
     let n6 = norm1(&a6);
+    if !n6.is_finite() {
+        return Err(overflow());
+    }
     let d6 = n6.powf(1.0 / 6.0);
     // ‖A⁸‖₁ and ‖A¹⁰‖₁ by Hager/Higham 1-norm estimation through matrix-vector products (as
     // Al-Mohy & Higham do), capped by the submultiplicative bounds from the powers we have.
@@ -164,17 +186,27 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
         return solve_and_square(u, v, 0).map(|e| (e, info(9, 0)));
     }
     let eta5 = eta3.min(d8.max(d10));
+    if !eta5.is_finite() {
+        // The powers of A overflowed (‖A‖ beyond ~1e25): e^A cannot be represented either.
+        return Err(Error::Overflow { what: "matrix exponential (the powers of A overflow)" });
+    }
     let s0 = if eta5 > THETA13 { (eta5 / THETA13).log2().ceil() } else { 0.0 };
-    // eta5 is finite (A is finite), so s0 < 1100 and the cast is exact.
-    let s0 = s0 as u32;
-    let s = s0 + ell(&abs_powers, one_norm, 13, s0);
+    // eta5 is finite, so s0 ≤ 1024 and the cast is exact; MAX_SQUARINGS bounds the loop anyway.
+    let s0 = (s0 as u32).min(MAX_SQUARINGS);
+    let s = s0.saturating_add(ell(&abs_powers, one_norm, 13, s0)).min(MAX_SQUARINGS);
     let (u, v) = pade13_scaled(a, &a2, &a4, &a6, s);
     solve_and_square(u, v, s).map(|e| (e, info(13, s)))
 }
 
-/// 1-norm (largest absolute column sum).
+/// 1-norm (largest absolute column sum); NaN if any entry is NaN (`f64::max` would hide it).
 fn norm1(m: &DMatrix<f64>) -> f64 {
-    m.column_iter().map(|c| c.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
+    m.column_iter().map(|c| c.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, |acc, x| {
+        if x.is_nan() || x > acc {
+            x
+        } else {
+            acc
+        }
+    })
 }
 
 /// Estimate of `‖M₁ M₂ ⋯‖₁` without forming the product: Hager's method as refined by Higham

@@ -176,3 +176,18 @@ fn malformed_serialized_models() {
     .unwrap_err();
     assert!(e.to_string().contains("sample time"), "{e}");
 }
+
+#[test]
+fn huge_entries_overflow_cleanly() {
+    for big in [1e30, 1e200, f64::MAX] {
+        let a = dmatrix![big, big; 0.0, big];
+        let r = expm(&a);
+        assert!(matches!(r, Err(Error::Overflow { .. })), "{big}: {r:?}");
+    }
+    // Large but representable: e^{-1e6} underflows to 0, which is a valid answer.
+    let e = expm(&dmatrix![-1e6, 0.0; 0.0, -1.0]).unwrap();
+    assert_eq!(e[(0, 0)], 0.0);
+    assert!((e[(1, 1)] - (-1f64).exp()).abs() < 1e-15);
+    let e = expm(&dmatrix![-1e6, 1.0; 0.0, -1.0]).unwrap();
+    assert!(e.iter().all(|x| x.is_finite()) && e[(0, 0)] == 0.0);
+}
