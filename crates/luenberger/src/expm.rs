@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 /// What the exponential did: Padé degree, number of squarings and the 1-norm of the input.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ExpmInfo {
-    /// Degree `m` of the diagonal Padé approximant used (0 for the 1x1 and zero-matrix shortcuts).
+    /// Degree `m` of the diagonal Padé approximant used (0 for the 1x1, zero and diagonal shortcuts).
     pub pade_degree: usize,
     /// Number of squarings `s` (the input was scaled by `2^-s`).
     pub squarings: u32,
@@ -45,6 +45,10 @@ const THETA5: f64 = 2.539_398_330_063_23e-1;
 const THETA7: f64 = 9.504_178_996_162_932e-1;
 const THETA9: f64 = 2.097_847_961_257_068e0;
 const THETA13: f64 = 4.25;
+
+/// Bound on the squarings: `2^-s ‖A‖` reaches `θ_13` for every finite `‖A‖ < 2^1024` with
+/// `s ≤ 1024`, and `ℓ` adds fewer than 100 more.
+const MAX_SQUARINGS: u32 = 1200;
 
 const B3: [f64; 4] = [120.0, 60.0, 12.0, 1.0];
 const B5: [f64; 6] = [30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0];
@@ -121,12 +125,27 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     if one_norm == 0.0 {
         return Ok((DMatrix::identity(n, n), info(0, 0)));
     }
+    if (0..n).all(|j| (0..n).all(|i| i == j || a[(i, j)] == 0.0)) {
+        // Diagonal: exact entrywise; squaring would lose ~s·eps on the small diagonal entries.
+        let e = DMatrix::from_fn(n, n, |i, j| if i == j { a[(i, i)].exp() } else { 0.0 });
+        return finite_result(e).map(|e| (e, info(0, 0)));
+    }
+    if !one_norm.is_finite() {
+        // Entries near f64::MAX: the norm already overflows, and so would any e^A worth computing.
+        return Err(Error::Overflow { what: "matrix exponential (the 1-norm of A overflows)" });
+    }
 
     let ident = DMatrix::<f64>::identity(n, n);
     let a2 = a * a;
     let a4 = &a2 * &a2;
     let n2 = norm1(&a2);
     let n4 = norm1(&a4);
+    let overflow = || Error::Overflow { what: "matrix exponential (the powers of A overflow)" };
+    if !(n2.is_finite() && n4.is_finite()) {
+        // ‖A‖ beyond ~1e77: e^A cannot be represented either (or A is nilpotent-like with
+        // astronomically large entries, which the Padé step could not resolve in f64 anyway).
+        return Err(overflow());
+    }
     let d4 = n4.powf(0.25);
     // ‖A⁶‖ ≤ ‖A⁴‖‖A²‖: an upper bound keeps the choice safe without forming A⁶ yet.
     let d6_bound = (n4 * n2).powf(1.0 / 6.0);
@@ -142,11 +161,18 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     }
     let a6 = &a4 * &a2;
     let n6 = norm1(&a6);
+    if !n6.is_finite() {
+        return Err(overflow());
+    }
     let d6 = n6.powf(1.0 / 6.0);
     // ‖A⁸‖₁ and ‖A¹⁰‖₁ by Hager/Higham 1-norm estimation through matrix-vector products (as
     // Al-Mohy & Higham do), capped by the submultiplicative bounds from the powers we have.
-    let n8 = norm1_estimate(&[&a4, &a4]).min(n4 * n4).min(n6 * n2);
-    let n10 = norm1_estimate(&[&a6, &a4]).min(n6 * n4);
+    // The estimates are only run when the cheap bounds leave the decision open.
+    let n8_bound = (n4 * n4).min(n6 * n2);
+    let n10_bound = (n6 * n4).min(n4 * n4 * n2);
+    let bounds_decide = d6.max(n8_bound.powf(0.125)) <= THETA7;
+    let n8 = if bounds_decide { n8_bound } else { norm1_estimate(&[&a4, &a4]).min(n8_bound) };
+    let n10 = if bounds_decide { n10_bound } else { norm1_estimate(&[&a6, &a4]).min(n10_bound) };
     let d8 = n8.powf(0.125);
     let d10 = n10.powf(0.1);
     let eta3 = d6.max(d8);
@@ -160,17 +186,27 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
         return solve_and_square(u, v, 0).map(|e| (e, info(9, 0)));
     }
     let eta5 = eta3.min(d8.max(d10));
+    if !eta5.is_finite() {
+        // The powers of A overflowed (‖A‖ beyond ~1e25): e^A cannot be represented either.
+        return Err(Error::Overflow { what: "matrix exponential (the powers of A overflow)" });
+    }
     let s0 = if eta5 > THETA13 { (eta5 / THETA13).log2().ceil() } else { 0.0 };
-    // eta5 is finite (A is finite), so s0 < 1100 and the cast is exact.
-    let s0 = s0 as u32;
-    let s = s0 + ell(&abs_powers, one_norm, 13, s0);
+    // eta5 is finite, so s0 ≤ 1024 and the cast is exact; MAX_SQUARINGS bounds the loop anyway.
+    let s0 = (s0 as u32).min(MAX_SQUARINGS);
+    let s = s0.saturating_add(ell(&abs_powers, one_norm, 13, s0)).min(MAX_SQUARINGS);
     let (u, v) = pade13_scaled(a, &a2, &a4, &a6, s);
     solve_and_square(u, v, s).map(|e| (e, info(13, s)))
 }
 
-/// 1-norm (largest absolute column sum).
+/// 1-norm (largest absolute column sum); NaN if any entry is NaN (`f64::max` would hide it).
 fn norm1(m: &DMatrix<f64>) -> f64 {
-    m.column_iter().map(|c| c.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
+    m.column_iter().map(|c| c.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, |acc, x| {
+        if x.is_nan() || x > acc {
+            x
+        } else {
+            acc
+        }
+    })
 }
 
 /// Estimate of `‖M₁ M₂ ⋯‖₁` without forming the product: Hager's method as refined by Higham
@@ -219,21 +255,23 @@ fn norm1_estimate(factors: &[&DMatrix<f64>]) -> f64 {
 
 /// `‖ |A|^p ‖₁` for the few `p` that the `ℓ` correction needs, by `v ← v |A|` products (the 1-norm of
 /// a non-negative matrix is `max(1ᵀ M)`), so it costs `O(p n²)` instead of matrix products.
-struct AbsPowerNorms {
-    abs_t: DMatrix<f64>,
+struct AbsPowerNorms<'a> {
+    a: &'a DMatrix<f64>,
+    abs_t: std::cell::OnceCell<DMatrix<f64>>,
 }
 
-impl AbsPowerNorms {
-    fn new(a: &DMatrix<f64>) -> Self {
-        AbsPowerNorms { abs_t: a.map(f64::abs).transpose() }
+impl<'a> AbsPowerNorms<'a> {
+    fn new(a: &'a DMatrix<f64>) -> Self {
+        AbsPowerNorms { a, abs_t: std::cell::OnceCell::new() }
     }
 
     fn norm_of_power(&self, p: usize) -> f64 {
-        let n = self.abs_t.nrows();
+        let abs_t = self.abs_t.get_or_init(|| self.a.map(f64::abs).transpose());
+        let n = abs_t.nrows();
         let mut v = nalgebra::DVector::<f64>::from_element(n, 1.0);
         let mut w = nalgebra::DVector::<f64>::zeros(n);
         for _ in 0..p {
-            w.gemv(1.0, &self.abs_t, &v, 0.0);
+            w.gemv(1.0, abs_t, &v, 0.0);
             std::mem::swap(&mut v, &mut w);
         }
         v.max()
@@ -253,6 +291,11 @@ fn ell(abs_powers: &AbsPowerNorms, one_norm: f64, m: usize, s: u32) -> u32 {
         c /= k as f64;
     }
     let scale = 2f64.powi(-(s as i32));
+    // ‖|A|^p‖₁ ≤ ‖A‖₁^p, so α ≤ c ‖2^-s A‖₁^{2m}: when that is already below u, ℓ = 0 without the
+    // p matrix-vector products (the common case after scaling).
+    if c * (one_norm * scale).powi(2 * m as i32) <= f64::EPSILON / 2.0 {
+        return 0;
+    }
     let num = abs_powers.norm_of_power(p) * scale.powi(p as i32);
     let den = one_norm * scale;
     if !(num > 0.0 && den > 0.0) {
@@ -326,10 +369,9 @@ fn pade13_scaled(
 /// (this matters for small `‖A‖`, where `r ≈ I + A`), then `s` squarings.
 fn solve_and_square(u: DMatrix<f64>, v: DMatrix<f64>, s: u32) -> Result<DMatrix<f64>> {
     let n = u.nrows();
-    let q = v - &u;
-    let lu = q.lu();
-    let mut r =
-        lu.solve(&u).ok_or(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 })?;
+    let q = &v - &u;
+    let mut r = crate::lu_blocked::solve(q, u)
+        .ok_or(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 })?;
     r *= 2.0;
     for i in 0..n {
         r[(i, i)] += 1.0;

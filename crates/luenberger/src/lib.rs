@@ -17,6 +17,7 @@ pub mod error;
 pub mod expm;
 pub mod gramian;
 pub mod linalg;
+mod lu_blocked;
 pub mod observability;
 pub mod observer;
 pub mod pole_placement;
