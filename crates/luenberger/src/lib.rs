@@ -11,8 +11,12 @@
 
 pub mod closed_loop;
 pub mod design;
+pub mod discretize;
 pub mod error;
+pub mod expm;
+pub mod gramian;
 pub mod linalg;
+pub mod observability;
 pub mod observer;
 pub mod pole_placement;
 pub mod serde_rows;
