@@ -27,7 +27,7 @@ fn write(name: &str, text: &str) -> PathBuf {
 
 #[test]
 fn lesson_observer_json_places_the_four_poles() {
-    let (code, out, err) = run(&["design", "examples/two_dof_observer.toml", "--json"]);
+    let (code, out, err) = run(&["design", "examples/two_dof.toml", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["domain"], "discrete");
@@ -46,7 +46,7 @@ fn lesson_observer_json_places_the_four_poles() {
 
 #[test]
 fn lesson_observer_human_report() {
-    let (code, out, err) = run(&["design", "examples/two_dof_observer.toml"]);
+    let (code, out, err) = run(&["design", "examples/two_dof.toml"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("observer (Predictor form)"), "{out}");
     assert!(out.contains("kappa(X)"));
