@@ -26,6 +26,9 @@ enum Command {
     Analyze(commands::analyze::AnalyzeArgs),
     /// The discretized model (Ad, Bd, Cd, Dd).
     Discretize(commands::discretize::DiscretizeArgs),
+    /// State-feedback and observer gains from the [controller]/[observer] sections, with
+    /// placement reports and the separation check.
+    Design(commands::design::DesignArgs),
 }
 
 /// Everything a subcommand can fail with, mapped to an exit status.
@@ -58,6 +61,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Analyze(args) => commands::analyze::run(args),
         Command::Discretize(args) => commands::discretize::run(args),
+        Command::Design(args) => commands::design::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -115,8 +115,8 @@ impl Default for PlaceOptions {
     fn default() -> Self {
         PlaceOptions {
             method: PlacementMethod::Auto,
-            max_iterations: 100,
-            relative_tolerance: 1e-6,
+            max_iterations: 30,
+            relative_tolerance: 1e-4,
             rank_tolerance: None,
             controllability_tolerance: 1e-10,
             multiplicity_tolerance: 1e-8,
