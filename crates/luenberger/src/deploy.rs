@@ -161,3 +161,43 @@ pub(crate) fn operating_point<const NX: usize, const NU: usize, const NY: usize>
         None => Ok(OperatingPoint::origin()),
     }
 }
+
+/// The runtime reduced-order observer for `design` (`C = [I 0]`, `D = 0`), in scalar type `T` with
+/// `NX` states, `NU` inputs, `NY` measured and `NZ = NX − NY` estimated states. The products of the
+/// Gopinath form are formed in `f64` and rounded once to `T`.
+///
+/// # Errors
+/// [`Error::InvalidArgument`] for a continuous-time model or a model without `C = [I 0]`, `D = 0`;
+/// [`Error::Shape`] when the sizes differ from the design's; [`Error::Runtime`] for a non-finite
+/// gain entry or `NX ≠ NY + NZ`.
+///
+/// # Examples
+/// ```
+/// use luenberger::{deploy, reduced_order::reduced_order_observer, Complex, DiscreteStateSpace, Model, PlaceOptions};
+/// use nalgebra::dmatrix;
+/// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
+/// let d = reduced_order_observer(&Model::Discrete(sys), &[Complex::new(0.0, 0.0)], &PlaceOptions::default())?;
+/// let mut obs = deploy::reduced_observer::<f64, 2, 1, 1, 1>(&d)?;
+/// // Constant velocity 2: deadbeat, exact after one step.
+/// for k in 0..3 {
+///     obs.update(&[0.2 * k as f64], &[0.0]);
+/// }
+/// obs.correct(&[0.6]);
+/// assert!((obs.estimate()[1] - 2.0).abs() < 1e-12);
+/// # Ok::<(), luenberger::Error>(())
+/// ```
+pub fn reduced_observer<T: Scalar, const NX: usize, const NU: usize, const NY: usize, const NZ: usize>(
+    design: &crate::reduced_order::ReducedObserverDesign,
+) -> Result<luenberger_runtime::ReducedObserver<T, NX, NU, NY, NZ>> {
+    let sys = discrete(&design.model)?;
+    crate::reduced_order::measured_states(&design.model)?;
+    let a = array::<NX, NX>("A", sys.a())?;
+    let b = array::<NX, NU>("B", sys.b())?;
+    // C = [I 0] with NY rows is checked through its shape.
+    validate::dims("C", sys.c(), Some(NY), Some(NX), "the runtime type's size")?;
+    let g = array::<NZ, NY>("reduced observer gain", &design.gain)?;
+    let op = operating_point::<NX, NU, NY>(sys)?;
+    let obs = luenberger_runtime::ReducedObserver::<f64, NX, NU, NY, NZ>::try_new(&a, &b, &g, &op)
+        .map_err(Error::Runtime)?;
+    Ok(obs.cast::<T>())
+}

@@ -145,3 +145,74 @@ fn check_vector(what: &'static str, v: &DVector<f64>, n: usize) -> Result<()> {
     validate::dims(what, &as_matrix, Some(n), Some(1), "one entry per state or input")?;
     validate::finite_vector(what, v)
 }
+
+/// Runs the plant of `design.model` from `x0` and the reduced-order observer of `design` from
+/// `x2hat0` (raw estimate of the unmeasured states at step 0) over the raw inputs.
+///
+/// The observer is the textbook form, evaluated directly (not the `z` form the runtime uses):
+/// `x̂2[k+1] = A21 x1[k] + A22 x̂2[k] + B2 u[k] + w2 + G (x1[k+1] − A11 x1[k] − A12 x̂2[k] − B1 u[k] − w1)`
+/// in deviation coordinates, with `x1 = y − y0` measured. `estimates[k] = [y[k]; x̂2[k]]`
+/// (raw: `x0` added to the deviations); the error obeys `e2[k+1] = (A22 − G A12) e2[k]`.
+///
+/// # Errors
+/// As [`simulate_observer`], plus [`Error::Shape`] for `x2hat0` not of length n − p or a gain not
+/// (n − p) x p, and [`Error::InvalidArgument`] unless `C = [I 0]`, `D = 0`.
+///
+/// # References
+/// D. G. Luenberger, "An introduction to observers", IEEE TAC 16(6), 1971.
+pub fn simulate_reduced_observer(
+    design: &crate::reduced_order::ReducedObserverDesign,
+    x0: &DVector<f64>,
+    x2hat0: &DVector<f64>,
+    inputs: &[DVector<f64>],
+) -> Result<ObserverSimulation> {
+    let sys = discrete_model(&design.model)?;
+    let p = crate::reduced_order::measured_states(&design.model)?;
+    let (n, m) = (sys.states(), sys.inputs());
+    let q = n - p;
+    validate::dims("reduced observer gain", &design.gain, Some(q), Some(p), "unmeasured x measured states")?;
+    validate::finite("reduced observer gain", &design.gain)?;
+    check_vector("x0", x0, n)?;
+    check_vector("x2hat0", x2hat0, q)?;
+    for u in inputs {
+        check_vector("input", u, m)?;
+    }
+    let (a, b, g) = (sys.a(), sys.b(), &design.gain);
+    let (xo, uo, yo, w) = match sys.operating_point() {
+        Some(op) => (op.x.clone(), op.u.clone(), op.y.clone(), op.drift.clone()),
+        None => (DVector::zeros(n), DVector::zeros(m), DVector::zeros(p), DVector::zeros(n)),
+    };
+    let a11 = a.view((0, 0), (p, p));
+    let a12 = a.view((0, p), (p, q));
+    let a21 = a.view((p, 0), (q, p));
+    let a22 = a.view((p, p), (q, q));
+    let b1 = b.rows(0, p);
+    let b2 = b.rows(p, q);
+    let w1 = w.rows(0, p);
+    let w2 = w.rows(p, q);
+
+    let mut x = x0 - &xo;
+    let mut x2hat = x2hat0 - xo.rows(p, q);
+    let mut sim = ObserverSimulation {
+        states: Vec::with_capacity(inputs.len() + 1),
+        outputs: Vec::with_capacity(inputs.len()),
+        estimates: Vec::with_capacity(inputs.len()),
+        error_norms: Vec::with_capacity(inputs.len()),
+    };
+    for u_raw in inputs {
+        let u = u_raw - &uo;
+        let x1 = x.rows(0, p).into_owned();
+        let estimate = DVector::from_iterator(n, x1.iter().chain(x2hat.iter()).copied());
+        sim.states.push(&x + &xo);
+        sim.outputs.push(&x1 + &yo);
+        sim.error_norms.push((&x - &estimate).norm());
+        sim.estimates.push(estimate + &xo);
+        let x_next = a * &x + b * &u + &w;
+        let x1_next = x_next.rows(0, p).into_owned();
+        let innovation = &x1_next - a11 * &x1 - a12 * &x2hat - b1 * &u - w1;
+        x2hat = a21 * &x1 + a22 * &x2hat + b2 * &u + w2 + g * innovation;
+        x = x_next;
+    }
+    sim.states.push(&x + &xo);
+    Ok(sim)
+}
