@@ -56,5 +56,6 @@ awk '
     }
     printf "\npeak FMA throughput measured here: f64 %.1f GFLOP/s, f32 %.1f GFLOP/s\n", v["peak_gflops_f64"], v["peak_gflops_f32"]
     printf "nalgebra SMatrix, same fused step, f64: 2dof %.2f ns, 7dof %.2f ns (ours %.2f, %.2f)\n", v["nalgebra_2dof_f64"], v["nalgebra_7dof_f64"], v["ours_2dof_f64"], v["ours_7dof_f64"]
+    printf "ours, other runtime types, f64: reduced-order observer 2dof %.2f ns, 7dof %.2f ns; observer-based controller step 2dof %.2f ns, 7dof %.2f ns\n", v["reduced_2dof_f64"], v["reduced_7dof_f64"], v["controller_2dof_f64"], v["controller_7dof_f64"]
     printf "dense = the lesson formula A x + B u + L (y - C x); fused = the runtime evaluation (A - LC) x + B u + L y.\n"
   }' "$out"

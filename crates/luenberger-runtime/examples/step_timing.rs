@@ -12,7 +12,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use fixtures::{samples, SAMPLES};
-use luenberger_runtime::{Observer, Scalar};
+use luenberger_runtime::{InputLimits, Observer, ObserverController, ReducedObserver, Scalar};
 use nalgebra::{SMatrix, SVector};
 
 /// Chunks of `steps` steps, timed `CHUNKS` times; the minimum is reported. On a machine shared
@@ -79,6 +79,42 @@ fn nalgebra_fused<const NX: usize, const NU: usize, const NY: usize>(steps: usiz
     ns
 }
 
+/// The reduced-order observer (C = [I 0]) on the benchmark system's A and B, f64.
+fn reduced<const NX: usize, const NU: usize, const NY: usize, const NZ: usize>(steps: usize) -> f64 {
+    let (m, _, op) = fixtures::system::<NX, NU, NY>();
+    let g = fixtures::matrix::<NZ, NY>(10, 0.2 / NY as f64);
+    let mut obs = match ReducedObserver::<f64, NX, NU, NY, NZ>::try_new(&m.a, &m.b, &g, &op) {
+        Ok(o) => o,
+        Err(e) => panic!("benchmark system invalid: {e}"),
+    };
+    let ys = samples::<NY>(5);
+    let us = samples::<NU>(9);
+    let ns = time_steps(steps, |k| {
+        let i = k % SAMPLES;
+        obs.update(black_box(&ys[i]), black_box(&us[i]));
+    });
+    black_box(obs.estimate());
+    ns
+}
+
+/// One `ObserverController::step` (correct, command with saturation, predict), f64.
+fn controller<const NX: usize, const NU: usize, const NY: usize>(steps: usize) -> f64 {
+    let k = fixtures::matrix::<NU, NX>(11, 0.5 / NX as f64);
+    let limits = InputLimits { lower: [-0.05; NU], upper: [0.05; NU] };
+    let mut ctl = match ObserverController::<f64, NX, NU, NY>::try_new(fixtures::observer(), &k, &limits) {
+        Ok(c) => c,
+        Err(e) => panic!("benchmark system invalid: {e}"),
+    };
+    let ys = samples::<NY>(5);
+    let mut acc = 0.0;
+    let ns = time_steps(steps, |k| {
+        let out = ctl.step(black_box(&ys[k % SAMPLES]));
+        acc += out.u[0];
+    });
+    black_box(acc);
+    ns
+}
+
 fn main() {
     let small = 50_000;
     let large = 10_000;
@@ -93,6 +129,10 @@ fn main() {
         println!("ours_{name} {ns:.3}");
         println!("check_ours_{name} {check:.12e}");
     }
+    println!("reduced_2dof_f64 {:.3}", reduced::<4, 2, 2, 2>(small));
+    println!("reduced_7dof_f64 {:.3}", reduced::<14, 7, 7, 7>(large));
+    println!("controller_2dof_f64 {:.3}", controller::<4, 2, 2>(small));
+    println!("controller_7dof_f64 {:.3}", controller::<14, 7, 7>(large));
     println!("nalgebra_2dof_f64 {:.3}", nalgebra_fused::<4, 2, 2>(small));
     println!("nalgebra_7dof_f64 {:.3}", nalgebra_fused::<14, 7, 7>(large));
 }
