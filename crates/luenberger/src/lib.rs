@@ -21,6 +21,7 @@ mod lu_blocked;
 pub mod observability;
 pub mod observer;
 pub mod pole_placement;
+pub mod reduced_order;
 pub mod serde_rows;
 pub mod simulate;
 pub mod state_feedback;
