@@ -23,7 +23,7 @@
 //! with status 2 on it.
 
 use luenberger::discretize::{discretize, Method};
-use luenberger::{ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model};
+use luenberger::{ContinuousStateSpace, DMatrix, DVector, DiscreteStateSpace, Model};
 use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -101,6 +101,53 @@ pub enum ModelSpec {
     Joints(JointsSpec),
     /// `M0 q̈ + D0 q̇ + K0 q = τ` (the lesson's Problem 5).
     SecondOrder(SecondOrderSpec),
+    /// A URDF robot linearized at an operating point (luenberger-robot).
+    Urdf(UrdfSpec),
+}
+
+/// `kind = "urdf"`: a fixed-base robot from a URDF file, linearized exactly at `(q0, qd0, tau0)`.
+///
+/// ```toml
+/// [model]
+/// kind = "urdf"
+/// path = "panda.urdf"              # relative to the design file
+/// joints = ["panda_joint1", "panda_joint2"]   # optional, default every movable non-mimic joint
+/// lock = { panda_finger_joint1 = 0.0 }        # optional, others at 0 clamped into limits
+/// q0 = [0.0, -0.785]               # modelled joints in state (tree) order
+/// qd0 = [0.0, 0.0]                 # optional, default zero
+/// tau0 = [0.0, 1.2]                # optional, default gravity compensation g(q0)
+/// measured = ["panda_joint1"]      # optional, default all modelled joints
+/// gravity = [0.0, 0.0, -9.81]      # optional
+/// mimic = "follow"                 # optional: "follow" (default) | "lock"
+/// ```
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UrdfSpec {
+    /// URDF path, relative to the design file's directory.
+    pub path: String,
+    /// Joint positions of the modelled joints, in state order.
+    pub q0: Vec<f64>,
+    /// Joint velocities (default zero).
+    #[serde(default)]
+    pub qd0: Option<Vec<f64>>,
+    /// Joint forces (default gravity compensation).
+    #[serde(default)]
+    pub tau0: Option<Vec<f64>>,
+    /// Modelled joints by name.
+    #[serde(default)]
+    pub joints: Option<Vec<String>>,
+    /// Locked joint positions by name.
+    #[serde(default)]
+    pub lock: Option<std::collections::BTreeMap<String, f64>>,
+    /// Measured joints by name.
+    #[serde(default)]
+    pub measured: Option<Vec<String>>,
+    /// Gravity vector (m/s²), default `[0, 0, -9.81]`.
+    #[serde(default)]
+    pub gravity: Option<Vec<f64>>,
+    /// `"follow"` (default) or `"lock"` for mimic joints.
+    #[serde(default)]
+    pub mimic: Option<String>,
 }
 
 /// `kind = "matrices"`.
@@ -258,6 +305,7 @@ impl DesignFile {
             ModelSpec::Matrices(m) => self.matrices_model(m),
             ModelSpec::Joints(j) => self.joints_model(j).map(Model::Continuous),
             ModelSpec::SecondOrder(s) => self.second_order_model(s).map(Model::Continuous),
+            ModelSpec::Urdf(u) => self.urdf_model(u).map(|l| Model::Continuous(l.system)),
         }
     }
 
@@ -383,18 +431,19 @@ impl DesignFile {
                 return Err(self.error("model", key, format!("entry {i} is not a finite number ({x})")));
             }
         }
-        let interleaved =
-            match j.state_order.as_deref().unwrap_or("stacked") {
-                "stacked" => false,
-                "interleaved" => true,
-                other => return Err(self.error(
+        let interleaved = match j.state_order.as_deref().unwrap_or("stacked") {
+            "stacked" => false,
+            "interleaved" => true,
+            other => {
+                return Err(self.error(
                     "model",
                     "state_order",
                     format!(
                         "unknown state order \"{other}\"; expected \"stacked\" ([q; q̇]) or \"interleaved\""
                     ),
-                )),
-            };
+                ))
+            }
+        };
         let index = |i: usize| if interleaved { (2 * i, 2 * i + 1) } else { (i, n + i) };
         let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
         let mut b = DMatrix::<f64>::zeros(2 * n, n);
@@ -407,6 +456,82 @@ impl DesignFile {
             c[(i, p)] = 1.0;
         }
         ContinuousStateSpace::new(a, b, c, None).map_err(|e| self.model_error(e))
+    }
+
+    /// The linearization a `kind = "urdf"` model describes.
+    ///
+    /// # Errors
+    /// A [`FileError`] naming the field (`path`, `joints`, `lock`, `q0`, …) for every robot error.
+    pub fn urdf_model(&self, u: &UrdfSpec) -> Result<luenberger_robot::Linearization, FileError> {
+        use luenberger_robot::{
+            linearize, load_urdf_file, LinearizeOptions, MimicMode, ModelOptions, RobotError, Workspace,
+        };
+        let base = self.source.parent().map(Path::to_path_buf).unwrap_or_default();
+        let path = base.join(&u.path);
+        let gravity = match u.gravity.as_deref() {
+            None => [0.0, 0.0, -9.81],
+            Some([x, y, z]) => [*x, *y, *z],
+            Some(g) => {
+                return Err(self.error("model", "gravity", format!("needs 3 components, got {}", g.len())))
+            }
+        };
+        let mimic = match u.mimic.as_deref() {
+            None | Some("follow") => MimicMode::Follow,
+            Some("lock") => MimicMode::Lock,
+            Some(other) => {
+                return Err(self.error(
+                    "model",
+                    "mimic",
+                    format!("unknown mimic mode \"{other}\"; expected \"follow\" or \"lock\""),
+                ))
+            }
+        };
+        let options = ModelOptions {
+            joints: u.joints.clone(),
+            lock: u.lock.iter().flatten().map(|(k, v)| (k.clone(), *v)).collect(),
+            mimic,
+            gravity,
+        };
+        let field = |e: &RobotError| -> &'static str {
+            match e {
+                RobotError::UnknownJoint { context, .. } | RobotError::JointSelection { context, .. } => {
+                    if context.contains("lock") {
+                        "lock"
+                    } else if context.contains("measured") {
+                        "measured"
+                    } else if context.contains("selection") {
+                        "joints"
+                    } else {
+                        "path"
+                    }
+                }
+                RobotError::InvalidValue { what, .. } if what.starts_with("lock") => "lock",
+                RobotError::InvalidValue { what, .. } if what.starts_with("gravity") => "gravity",
+                RobotError::InvalidValue { what, .. } if what.starts_with("qd0") => "qd0",
+                RobotError::InvalidValue { what, .. } if what.starts_with("tau0") => "tau0",
+                RobotError::InvalidValue { what, .. } if what.starts_with("q0") => "q0",
+                RobotError::InvalidValue { what, .. } if what.contains("measured") => "measured",
+                RobotError::Length { what, .. } => what,
+                RobotError::NoJoints => "joints",
+                _ => "path",
+            }
+        };
+        let wrap = |e: RobotError| {
+            let msg = match &e {
+                RobotError::Io { .. } | RobotError::Xml(_) | RobotError::Urdf(_) => format!("{e}"),
+                _ => format!("{} ({})", e, path.display()),
+            };
+            self.error("model", field(&e), msg)
+        };
+        let model = load_urdf_file(&path, &options).map_err(wrap)?;
+        let mut ws = Workspace::new(&model);
+        let opts = LinearizeOptions {
+            qd0: u.qd0.clone().map(DVector::from_vec),
+            tau0: u.tau0.clone().map(DVector::from_vec),
+            measured: u.measured.clone(),
+            ..LinearizeOptions::default()
+        };
+        linearize(&model, &mut ws, &DVector::from_vec(u.q0.clone()), &opts).map_err(wrap)
     }
 
     fn second_order_model(&self, s: &SecondOrderSpec) -> Result<ContinuousStateSpace, FileError> {

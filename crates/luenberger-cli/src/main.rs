@@ -26,6 +26,8 @@ enum Command {
     Analyze(commands::analyze::AnalyzeArgs),
     /// The discretized model (Ad, Bd, Cd, Dd).
     Discretize(commands::discretize::DiscretizeArgs),
+    /// Linearize a URDF robot at an operating point: A, B, C in deviation coordinates.
+    Linearize(commands::linearize::LinearizeArgs),
 }
 
 /// Everything a subcommand can fail with, mapped to an exit status.
@@ -58,6 +60,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Analyze(args) => commands::analyze::run(args),
         Command::Discretize(args) => commands::discretize::run(args),
+        Command::Linearize(args) => commands::linearize::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
