@@ -9,7 +9,7 @@ configurations from a temporary JSON file and prints its timings as JSON.
 Pinocchio is timed from Python, so its figure includes the Python call overhead of one binding
 call (measured separately below on pinocchio.neutral, a near-empty binding call, and printed).
 
-Run:  /work/venv/bin/python tools/bench_pinocchio.py [--repeat N]
+Run:  /work/venv/bin/python tools/bench_pinocchio.py [--passes N]
 """
 
 import argparse
@@ -27,19 +27,21 @@ URDF = ROOT / "crates" / "luenberger-robot" / "tests" / "data" / "robots" / "pan
 FINGERS = ("panda_finger_joint1", "panda_finger_joint2")
 
 
-def best_of(fn, repeat, rounds=5):
-    """Best mean time per call (ns) over `rounds` rounds of `repeat` calls."""
+def best_of(fn, passes, calls_per_pass, rounds=20):
+    """Minimum over `rounds` rounds of the mean time per call (ns), each round `passes` passes
+    over the configurations. The Rust side does the same (minimum over 20 chunks): the machine is
+    shared, and a short round often runs undisturbed."""
     best = float("inf")
     for _ in range(rounds):
         t = time.perf_counter()
-        fn(repeat)
-        best = min(best, (time.perf_counter() - t) / repeat * 1e9)
+        fn(passes)
+        best = min(best, (time.perf_counter() - t) / (passes * calls_per_pass) * 1e9)
     return best
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--repeat", type=int, default=2000)
+    ap.add_argument("--passes", type=int, default=10, help="passes over the configurations per timed round")
     ap.add_argument("--configs", type=int, default=24)
     args = ap.parse_args()
 
@@ -63,23 +65,23 @@ def main():
     )
     exe = ROOT / "target" / "release" / "examples" / "time_derivatives"
 
-    def pin_loop(repeat):
-        for _ in range(repeat // len(qs) + 1):
+    def pin_loop(passes):
+        for _ in range(passes):
             for q, v, t in zip(qs, vs, taus):
                 pin.computeABADerivatives(model, data, q, v, t)
 
-    def overhead_loop(repeat):
-        for _ in range(repeat // len(qs) + 1):
+    def overhead_loop(passes):
+        for _ in range(passes):
             for _q in qs:
                 pin.neutral(model)
 
-    calls = (args.repeat // len(qs) + 1) * len(qs)
-    pin_ns = best_of(pin_loop, args.repeat) * args.repeat / calls
-    overhead_ns = best_of(overhead_loop, args.repeat) * args.repeat / calls
-    out = subprocess.run([str(exe), str(URDF), cfg, "--lock-fingers", "--repeat", str(args.repeat // len(qs) + 1)],
+    passes = args.passes
+    pin_ns = best_of(pin_loop, passes, len(qs))
+    overhead_ns = best_of(overhead_loop, passes, len(qs))
+    out = subprocess.run([str(exe), str(URDF), cfg, "--lock-fingers", "--repeat", str(20 * passes)],
                          check=True, capture_output=True, text=True)
     ours = json.loads(out.stdout)
-    pin_ns2 = best_of(pin_loop, args.repeat) * args.repeat / calls  # again, after ours, to see drift
+    pin_ns2 = best_of(pin_loop, passes, len(qs))  # again, after ours, in case the load changed
     pin_best = min(pin_ns, pin_ns2)
     result = {
         "robot": "panda (fingers locked), nv = %d" % model.nv,

@@ -1,8 +1,11 @@
 //! Criterion benches of the Panda (fingers locked) linearization: the analytic ABA derivatives
 //! alone, the full `linearize` (state-space model with operating point), that plus a zero-order-
-//! hold discretization by nalgebra's `exp()` of the (3n x 3n) block matrix, and URDF loading.
+//! hold discretization by nalgebra's `exp()` of the (3n x 3n) block matrix, the pipeline
+//! linearize -> `luenberger::discretize` (ZOH) -> `luenberger::observer_gain`, and URDF loading.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use luenberger::discretize::{discretize, Method};
+use luenberger::{observer_gain, Complex, Model as LModel, ObserverForm, PlaceOptions};
 use luenberger_robot::dynamics::derivatives::aba_derivatives;
 use luenberger_robot::{linearize, load_urdf, Damping, LinearizeOptions, ModelOptions, Workspace};
 use nalgebra::{DMatrix, DVector};
@@ -53,6 +56,30 @@ fn bench(c: &mut Criterion) {
             blk.view_mut((0, 2 * n), (2 * n, n)).copy_from(&(lin.system.b() * ts));
             let e = blk.exp();
             (e.view((0, 0), (2 * n, 2 * n)).into_owned(), e.view((0, 2 * n), (2 * n, n)).into_owned())
+        })
+    });
+    // The pipeline after loading: linearize -> ZOH discretization (luenberger::discretize) ->
+    // observer gain by robust pole placement (luenberger::observer_gain), 14 distinct poles.
+    let poles: Vec<Complex<f64>> = (0..2 * n).map(|k| Complex::new(0.80 + 0.01 * k as f64, 0.0)).collect();
+    let pipeline = |ws: &mut Workspace| {
+        let lin = linearize(&model, ws, black_box(&q), &LinearizeOptions::default()).expect("linearizes");
+        let d = discretize(&lin.system, ts, Method::Zoh).expect("discretizes");
+        observer_gain(&LModel::Discrete(d), &poles, ObserverForm::Predictor, &PlaceOptions::default())
+            .expect("places")
+    };
+    let check = pipeline(&mut ws);
+    assert_eq!(check.gain.shape(), (2 * n, n));
+    c.bench_function("panda/pipeline_linearize_discretize_observer_gain", |b| b.iter(|| pipeline(&mut ws)));
+    // The two design steps alone, to show where the pipeline's time goes.
+    let lin = linearize(&model, &mut ws, &q, &LinearizeOptions::default()).expect("linearizes");
+    c.bench_function("panda/discretize_zoh_only", |b| {
+        b.iter(|| discretize(black_box(&lin.system), ts, Method::Zoh).expect("discretizes"))
+    });
+    let disc = LModel::Discrete(discretize(&lin.system, ts, Method::Zoh).expect("discretizes"));
+    c.bench_function("panda/observer_gain_only", |b| {
+        b.iter(|| {
+            observer_gain(black_box(&disc), &poles, ObserverForm::Predictor, &PlaceOptions::default())
+                .expect("places")
         })
     });
     c.bench_function("panda/load_urdf", |b| b.iter(|| load_urdf(black_box(&text), &panda_options())));

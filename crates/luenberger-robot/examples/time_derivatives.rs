@@ -59,29 +59,41 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for k in 0..count {
         aba_derivatives(&model, &mut ws, &qs[k], &vs[k], &taus[k], Damping::RigidBody)?;
     }
-    let t = Instant::now();
+    // Minimum over 20 chunks of the mean time per call: on a shared machine a short chunk often
+    // runs undisturbed, and the minimum is what reproduces.
+    let chunks = 20usize;
+    let per_chunk = (repeat / chunks).max(1);
     let mut checksum = 0.0;
-    for _ in 0..repeat {
-        for k in 0..count {
-            aba_derivatives(&model, &mut ws, &qs[k], &vs[k], &taus[k], Damping::RigidBody)?;
-            checksum += ws.dqdd_dq()[(1, 1)];
+    let mut deriv_ns = f64::INFINITY;
+    for _ in 0..chunks {
+        let t = Instant::now();
+        for _ in 0..per_chunk {
+            for k in 0..count {
+                aba_derivatives(&model, &mut ws, &qs[k], &vs[k], &taus[k], Damping::RigidBody)?;
+                checksum += ws.dqdd_dq()[(1, 1)];
+            }
+        }
+        deriv_ns = deriv_ns.min(t.elapsed().as_secs_f64() * 1e9 / (per_chunk * count) as f64);
+    }
+    let mut lin_ns = f64::NAN;
+    if !derivatives_only {
+        lin_ns = f64::INFINITY;
+        for _ in 0..chunks {
+            let t = Instant::now();
+            for _ in 0..(per_chunk / 4).max(1) {
+                for k in 0..count {
+                    let o = LinearizeOptions {
+                        qd0: Some(vs[k].clone()),
+                        tau0: Some(taus[k].clone()),
+                        ..Default::default()
+                    };
+                    let lin = linearize(&model, &mut ws, &qs[k], &o)?;
+                    checksum += lin.system.a()[(model.dof(), 0)];
+                }
+            }
+            lin_ns = lin_ns.min(t.elapsed().as_secs_f64() * 1e9 / ((per_chunk / 4).max(1) * count) as f64);
         }
     }
-    let deriv_ns = t.elapsed().as_secs_f64() * 1e9 / (repeat * count) as f64;
-    let lin_repeat = if derivatives_only { 0 } else { (repeat / 4).max(1) };
-    let t = Instant::now();
-    for _ in 0..lin_repeat {
-        for k in 0..count {
-            let o = LinearizeOptions {
-                qd0: Some(vs[k].clone()),
-                tau0: Some(taus[k].clone()),
-                ..Default::default()
-            };
-            let lin = linearize(&model, &mut ws, &qs[k], &o)?;
-            checksum += lin.system.a()[(model.dof(), 0)];
-        }
-    }
-    let lin_ns = t.elapsed().as_secs_f64() * 1e9 / (lin_repeat * count).max(1) as f64;
     println!(
         "{{\"dof\": {}, \"configurations\": {count}, \"repeat\": {repeat}, \"aba_derivatives_ns\": {deriv_ns:.1}, \
          \"linearize_ns\": {lin_ns:.1}, \"urdf_load_us\": {load_us:.1}, \"checksum\": {checksum:e}}}",
