@@ -29,6 +29,8 @@ enum Command {
     /// State-feedback and observer gains from the [controller]/[observer] sections, with
     /// placement reports and the separation check.
     Design(commands::design::DesignArgs),
+    /// Linearize a URDF robot at an operating point: A, B, C in deviation coordinates.
+    Linearize(commands::linearize::LinearizeArgs),
 }
 
 /// Everything a subcommand can fail with, mapped to an exit status.
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Command::Analyze(args) => commands::analyze::run(args),
         Command::Discretize(args) => commands::discretize::run(args),
         Command::Design(args) => commands::design::run(args),
+        Command::Linearize(args) => commands::linearize::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
