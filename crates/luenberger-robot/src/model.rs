@@ -7,6 +7,7 @@
 //! generalized coordinates are the modelled joints only, and tree joint `k` moves with
 //! `q_k = multiplier_k · q[coordinate_k] + offset_k` (multiplier 1, offset 0 for modelled joints).
 
+use crate::error::RobotError;
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Unit, Vector3, Vector6};
 
@@ -209,6 +210,59 @@ impl Model {
     /// coordinates).
     pub fn has_mimic_followers(&self) -> bool {
         self.has_followers
+    }
+
+    /// A joint-space vector (e.g. `q0`, `q̇0`, `τ0`) from values given by joint name, in state
+    /// order. Joints not named take `default`; with `default = None` every modelled joint must
+    /// be named.
+    ///
+    /// # Errors
+    /// [`RobotError::UnknownJoint`] for a name that is not a modelled joint (locked, fixed or
+    /// absent), [`RobotError::JointSelection`] for a name given twice,
+    /// [`RobotError::InvalidValue`] for a non-finite value or a joint left out without a default.
+    pub fn named_vector(
+        &self,
+        what: &str,
+        values: &[(String, f64)],
+        default: Option<f64>,
+    ) -> Result<nalgebra::DVector<f64>, RobotError> {
+        let n = self.dof();
+        let mut out: Vec<Option<f64>> = vec![None; n];
+        for (name, v) in values {
+            let i = self.coordinate_index(name).ok_or_else(|| RobotError::UnknownJoint {
+                name: name.clone(),
+                context: format!("{what} (must be a modelled joint: {})", self.coordinate_names().join(", ")),
+            })?;
+            if !v.is_finite() {
+                return Err(RobotError::InvalidValue {
+                    what: format!("{what}[{name}]"),
+                    value: *v,
+                    reason: "must be finite".into(),
+                });
+            }
+            if out[i].replace(*v).is_some() {
+                return Err(RobotError::JointSelection {
+                    joint: name.clone(),
+                    context: what.to_string(),
+                    reason: "it is named twice".into(),
+                });
+            }
+        }
+        let mut vec = nalgebra::DVector::zeros(n);
+        for (i, o) in out.iter().enumerate() {
+            vec[i] = match (o, default) {
+                (Some(v), _) => *v,
+                (None, Some(d)) => d,
+                (None, None) => {
+                    return Err(RobotError::InvalidValue {
+                        what: format!("{what}[{}]", self.coordinate_names().get(i).copied().unwrap_or("?")),
+                        value: f64::NAN,
+                        reason: "not given (every modelled joint needs a value)".into(),
+                    })
+                }
+            };
+        }
+        Ok(vec)
     }
 
     /// Viscous damping of each coordinate (sum over the joints it drives, weighted by

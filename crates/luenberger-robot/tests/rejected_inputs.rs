@@ -260,3 +260,25 @@ fn wrong_lengths_and_non_finite_values() {
     let mut ws2 = Workspace::new(&other);
     assert!(matches!(crba(&model, &mut ws2, &z).unwrap_err(), RobotError::WorkspaceMismatch { .. }));
 }
+
+#[test]
+fn named_operating_point_values() {
+    let model = reference_model("panda");
+    let q = model
+        .named_vector("q0", &[("panda_joint4".into(), -2.0), ("panda_joint2".into(), -0.5)], Some(0.0))
+        .unwrap();
+    assert_eq!(q, nalgebra::dvector![0.0, -0.5, 0.0, -2.0, 0.0, 0.0, 0.0]);
+    let err = model.named_vector("q0", &[("panda_finger_joint1".into(), 0.0)], Some(0.0)).unwrap_err();
+    assert!(matches!(&err, RobotError::UnknownJoint { name, .. } if name == "panda_finger_joint1"), "{err}");
+    let err = model.named_vector("q0", &[("elbow".into(), 0.0)], Some(0.0)).unwrap_err();
+    assert!(matches!(&err, RobotError::UnknownJoint { name, .. } if name == "elbow"), "{err}");
+    let twice = [("panda_joint1".to_string(), 0.0), ("panda_joint1".to_string(), 1.0)];
+    assert!(matches!(
+        model.named_vector("q0", &twice, Some(0.0)).unwrap_err(),
+        RobotError::JointSelection { .. }
+    ));
+    let err = model.named_vector("q0", &[("panda_joint1".into(), 0.0)], None).unwrap_err();
+    assert!(matches!(&err, RobotError::InvalidValue { what, .. } if what.contains("panda_joint2")), "{err}");
+    let err = model.named_vector("tau0", &[("panda_joint1".into(), f64::INFINITY)], Some(0.0)).unwrap_err();
+    assert!(matches!(err, RobotError::InvalidValue { .. }));
+}
