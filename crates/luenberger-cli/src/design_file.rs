@@ -113,7 +113,8 @@ pub enum ModelSpec {
 /// path = "panda.urdf"              # relative to the design file
 /// joints = ["panda_joint1", "panda_joint2"]   # optional, default every movable non-mimic joint
 /// lock = { panda_finger_joint1 = 0.0 }        # optional, others at 0 clamped into limits
-/// q0 = [0.0, -0.785]               # modelled joints in state (tree) order
+/// q0 = [0.0, -0.785]               # modelled joints in state (tree) order, or by name:
+///                                  # q0 = { panda_joint2 = -0.785 } (unnamed joints 0)
 /// qd0 = [0.0, 0.0]                 # optional, default zero
 /// tau0 = [0.0, 1.2]                # optional, default gravity compensation g(q0)
 /// measured = ["panda_joint1"]      # optional, default all modelled joints
@@ -125,14 +126,14 @@ pub enum ModelSpec {
 pub struct UrdfSpec {
     /// URDF path, relative to the design file's directory.
     pub path: String,
-    /// Joint positions of the modelled joints, in state order.
-    pub q0: Vec<f64>,
+    /// Joint positions of the modelled joints, in state order or by name.
+    pub q0: JointValues,
     /// Joint velocities (default zero).
     #[serde(default)]
-    pub qd0: Option<Vec<f64>>,
+    pub qd0: Option<JointValues>,
     /// Joint forces (default gravity compensation).
     #[serde(default)]
-    pub tau0: Option<Vec<f64>>,
+    pub tau0: Option<JointValues>,
     /// Modelled joints by name.
     #[serde(default)]
     pub joints: Option<Vec<String>>,
@@ -148,6 +149,32 @@ pub struct UrdfSpec {
     /// `"follow"` (default) or `"lock"` for mimic joints.
     #[serde(default)]
     pub mimic: Option<String>,
+}
+
+/// Joint-space values: a list in state order, or a table by joint name (unnamed joints 0).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum JointValues {
+    /// In state order.
+    List(Vec<f64>),
+    /// By joint name.
+    Named(std::collections::BTreeMap<String, f64>),
+}
+
+impl JointValues {
+    fn to_vector(
+        &self,
+        model: &luenberger_robot::Model,
+        what: &str,
+    ) -> Result<DVector<f64>, luenberger_robot::RobotError> {
+        match self {
+            JointValues::List(v) => Ok(DVector::from_vec(v.clone())),
+            JointValues::Named(m) => {
+                let pairs: Vec<(String, f64)> = m.iter().map(|(k, v)| (k.clone(), *v)).collect();
+                model.named_vector(what, &pairs, Some(0.0))
+            }
+        }
+    }
 }
 
 /// `kind = "matrices"`.
@@ -525,13 +552,22 @@ impl DesignFile {
         };
         let model = load_urdf_file(&path, &options).map_err(wrap)?;
         let mut ws = Workspace::new(&model);
-        let opts = LinearizeOptions {
-            qd0: u.qd0.clone().map(DVector::from_vec),
-            tau0: u.tau0.clone().map(DVector::from_vec),
-            measured: u.measured.clone(),
-            ..LinearizeOptions::default()
-        };
-        linearize(&model, &mut ws, &DVector::from_vec(u.q0.clone()), &opts).map_err(wrap)
+        let q0 = u.q0.to_vector(&model, "q0").map_err(|e| self.error("model", "q0", e.to_string()))?;
+        let qd0 = u
+            .qd0
+            .as_ref()
+            .map(|v| v.to_vector(&model, "qd0"))
+            .transpose()
+            .map_err(|e| self.error("model", "qd0", e.to_string()))?;
+        let tau0 = u
+            .tau0
+            .as_ref()
+            .map(|v| v.to_vector(&model, "tau0"))
+            .transpose()
+            .map_err(|e| self.error("model", "tau0", e.to_string()))?;
+        let opts =
+            LinearizeOptions { qd0, tau0, measured: u.measured.clone(), ..LinearizeOptions::default() };
+        linearize(&model, &mut ws, &q0, &opts).map_err(wrap)
     }
 
     fn second_order_model(&self, s: &SecondOrderSpec) -> Result<ContinuousStateSpace, FileError> {

@@ -104,6 +104,8 @@ fn design_file_errors_name_the_field_and_line() {
         ("joints = [\"shoulder_pan_joint\", \"tool\"]\nq0 = [0]", "model.joints"),
         ("q0 = [0, 0, 0, 0, 0, 0]\nmeasured = [\"wrist\"]", "model.measured"),
         ("q0 = [0, 0, 0, 0, 0, 0]\ngravity = [0, 0]", "model.gravity"),
+        ("q0 = { elbow = 1.0 }", "model.q0"),
+        ("q0 = [0, 0, 0, 0, 0, 0]\ntau0 = { elbow_joint = 1.0, elbow_joint2 = 0.0 }", "model.tau0"),
     ];
     for (body, field) in cases {
         let path = dir.join("design.toml");
@@ -113,6 +115,11 @@ fn design_file_errors_name_the_field_and_line() {
         assert!(err.contains(&format!("field `{field}`")), "{body}: {err}");
     }
     let path = dir.join("design.toml");
+    std::fs::write(&path, "[model]\nkind = \"urdf\"\npath = \"ur5.urdf\"\nq0 = { elbow_joint = 1.0 }\n")
+        .unwrap();
+    let (code, out, err) = run(&["analyze", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "named q0: {err}");
+    assert!(out.contains("12 states"), "{out}");
     std::fs::write(&path, "[model]\nkind = \"urdf\"\npath = \"missing.urdf\"\nq0 = [0]\n").unwrap();
     let (code, _, err) = run(&["analyze", path.to_str().unwrap()]);
     assert_eq!(code, 2);
