@@ -113,7 +113,7 @@ struct KindField {
 }
 
 /// The accepted values of `model.kind`.
-pub const MODEL_KINDS: &str = "\"matrices\", \"joints\", \"second_order\"";
+pub const MODEL_KINDS: &str = "\"matrices\", \"joints\", \"second_order\", \"urdf\"";
 
 /// The `[model]` section, by `kind`. A new kind adds a variant, a spec struct (with a `kind`
 /// field, as below) and one arm in [`parse`] and [`DesignFile::model`].
@@ -148,6 +148,9 @@ pub enum ModelSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct UrdfSpec {
+    /// The section's `kind` (already dispatched on).
+    #[allow(dead_code)]
+    pub kind: String,
     /// URDF path, relative to the design file's directory.
     pub path: String,
     /// Joint positions of the modelled joints, in state order or by name.
@@ -328,6 +331,7 @@ pub fn parse(path: &Path, text: &str) -> Result<DesignFile, FileError> {
         "matrices" => Ok(build(decode(path, text, is_json)?, ModelSpec::Matrices, path, text)),
         "joints" => Ok(build(decode(path, text, is_json)?, ModelSpec::Joints, path, text)),
         "second_order" => Ok(build(decode(path, text, is_json)?, ModelSpec::SecondOrder, path, text)),
+        "urdf" => Ok(build(decode(path, text, is_json)?, ModelSpec::Urdf, path, text)),
         other => Err(FileError {
             path: path.to_path_buf(),
             line: locate(text, "model", "kind"),
