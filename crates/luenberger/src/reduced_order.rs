@@ -56,17 +56,28 @@ impl ReducedObserverDesign {
 
     /// `F`, `H`, `J`, `G` of the Gopinath form (see the module docs). In continuous time the same
     /// matrices give `ż = F z + H y + J u`.
-    pub fn gopinath_form(&self) -> GopinathForm {
-        let p = self.measured();
+    ///
+    /// # Errors
+    /// [`Error::InvalidArgument`] unless the model has `C = [I 0]`, `D = 0`; [`Error::Shape`] when
+    /// the gain is not (n − p) x p (the fields are public, so a hand-built design is checked).
+    pub fn gopinath_form(&self) -> Result<GopinathForm> {
+        let p = measured_states(&self.model)?;
+        let n = self.model.a().nrows();
+        crate::validate::dims(
+            "reduced observer gain",
+            &self.gain,
+            Some(n - p),
+            Some(p),
+            "unmeasured x measured states",
+        )?;
         let (a11, a12, a21, a22) = blocks(self.model.a(), p);
         let b = self.model.b();
-        let n = b.nrows();
         let (b1, b2) = (b.rows(0, p).into_owned(), b.rows(p, n - p).into_owned());
         let g = &self.gain;
         let f = &a22 - g * &a12;
         let h = &f * g + &a21 - g * &a11;
         let j = &b2 - g * &b1;
-        GopinathForm { f, h, j, g: g.clone() }
+        Ok(GopinathForm { f, h, j, g: g.clone() })
     }
 }
 

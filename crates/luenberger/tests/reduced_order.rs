@@ -49,7 +49,7 @@ fn places_the_poles_of_a22_minus_g_a12() {
     assert_eq!((d.gain.nrows(), d.gain.ncols()), (2, 2));
     assert!(d.report.max_relative_pole_error < 1e-10, "{:?}", d.report);
     assert!(d.report.warnings.is_empty(), "{:?}", d.report.warnings);
-    let f = d.gopinath_form().f;
+    let f = d.gopinath_form().unwrap().f;
     let mut eig: Vec<f64> = linalg::eigenvalues(&f).unwrap().iter().map(|z| z.re).collect();
     eig.sort_by(f64::total_cmp);
     assert!((eig[0] - 0.3).abs() < 1e-10 && (eig[1] - 0.35).abs() < 1e-10, "{eig:?}");
@@ -95,7 +95,7 @@ fn runtime_matches_simulation_to_roundoff() {
     assert!(worst < 1e-12, "runtime vs simulation {worst:e}");
     assert!(sim.error_norms[0] > 0.1 && *sim.error_norms.last().unwrap() < 1e-10);
     // The error of the unmeasured states obeys A22 − G A12 step by step.
-    let f = d.gopinath_form().f;
+    let f = d.gopinath_form().unwrap().f;
     for k in 1..30 {
         let e_prev = (&sim.states[k - 1] - &sim.estimates[k - 1]).rows(2, 2).into_owned();
         let e = (&sim.states[k] - &sim.estimates[k]).rows(2, 2).into_owned();
@@ -197,4 +197,9 @@ fn deploy_rejects_wrong_sizes_and_continuous() {
     ));
     let e = simulate_reduced_observer(&d, &DVector::zeros(4), &DVector::zeros(3), &[]).unwrap_err();
     assert!(matches!(e, Error::Shape { what: "x2hat0", .. }), "{e:?}");
+    // A hand-built design with a gain of the wrong shape.
+    let bad = ReducedObserverDesign { gain: DMatrix::zeros(3, 2), ..design(false) };
+    assert!(matches!(bad.gopinath_form().unwrap_err(), Error::Shape { .. }));
+    let e = simulate_reduced_observer(&bad, &DVector::zeros(4), &DVector::zeros(2), &[]).unwrap_err();
+    assert!(matches!(e, Error::Shape { what: "reduced observer gain", .. }), "{e:?}");
 }
