@@ -175,15 +175,15 @@ pub enum Error {
         /// The iteration bound.
         iterations: usize,
     },
-    /// The no_std runtime refused the deployed data (see `deploy`).
-    #[error("runtime construction failed: {0}")]
-    Runtime(luenberger_runtime::RuntimeError),
     /// A computation overflowed `f64` (e.g. `e^A` of a matrix with huge positive eigenvalues).
     #[error("{what} overflowed: the result has entries beyond the range of f64")]
     Overflow {
         /// What was being computed.
         what: &'static str,
     },
+    /// The no_std runtime refused the deployed data (see `deploy`).
+    #[error("runtime construction failed: {0}")]
+    Runtime(luenberger_runtime::RuntimeError),
 }
 
 /// Result alias of the design library.

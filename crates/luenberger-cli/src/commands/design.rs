@@ -1,0 +1,402 @@
+//! `luenberger design FILE`: state-feedback and observer gains from the `[controller]` and
+//! `[observer]` sections, with their placement reports and the separation check.
+//!
+//! ```toml
+//! [controller]                      # optional
+//! poles = [-2.0, "-2+1j", "-2-1j", [-3.0, 0.5], [-3.0, -0.5]]   # real, "a+bj", or [re, im]
+//! method = "auto"                   # auto | robust | schur | ackermann (optional)
+//! poles_domain = "continuous"       # optional: s-plane poles mapped by z = exp(s Ts) on a
+//!                                   # discrete design
+//! [observer]
+//! poles = [0.3, 0.35, 0.4, 0.45]    # explicit, or:
+//! speed_factor = 5.0                # N times faster than the controller poles (s → N s, z → z^N)
+//! deadbeat = true                   # or: all poles at 0 (discrete only)
+//! form = "predictor"                # predictor | current (discrete only)
+//! method = "auto"
+//! poles_domain = "continuous"
+//! ```
+//!
+//! The design is made on the discrete model when the file has one (a discrete `[model]` or a
+//! `[discretize]` section), else on the continuous model; poles are in that domain unless
+//! `poles_domain = "continuous"` says they are s-plane poles. Conventions: `u = −K x`, observer
+//! error dynamics `A − L C` (predictor) or `(I − M C) Ad` (current).
+
+use crate::design_file::{self, DesignFile, FileError};
+use crate::report;
+use crate::CliError;
+use clap::Args;
+use luenberger::closed_loop::{separation, SeparationReport};
+use luenberger::pole_placement::TimeDomain;
+use luenberger::{
+    faster_poles, observer_gain, state_feedback, Complex, Model, ObserverDesign, ObserverForm, PlaceOptions,
+    PlacementMethod, PlacementReport, StateFeedbackDesign,
+};
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Arguments of `luenberger design`.
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    /// Design file (TOML, or JSON by extension).
+    pub file: PathBuf,
+    /// Relative tolerance of the separation check.
+    #[arg(long, default_value_t = 1e-9)]
+    pub separation_tolerance: f64,
+    /// Print JSON (gains, achieved poles, reports) instead of the human report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The whole `design` result.
+#[derive(Debug, Serialize)]
+pub struct DesignOutput {
+    /// Design name.
+    pub name: Option<String>,
+    /// `"continuous"` or `"discrete"`.
+    pub domain: &'static str,
+    /// Sample time of a discrete design.
+    pub ts: Option<f64>,
+    /// The state-feedback design, if the file has a `[controller]` section.
+    pub controller: Option<StateFeedbackDesign>,
+    /// The observer design, if the file has an `[observer]` section.
+    pub observer: Option<ObserverDesign>,
+    /// The separation check, when both are designed.
+    pub separation: Option<SeparationReport>,
+}
+
+/// One section's pole specification, parsed.
+struct Section<'a> {
+    name: &'static str,
+    table: &'a toml::value::Table,
+}
+
+impl<'a> Section<'a> {
+    fn get(&self, key: &str) -> Option<&'a toml::Value> {
+        self.table.get(key)
+    }
+}
+
+fn section<'a>(
+    file: &DesignFile,
+    name: &'static str,
+    v: &'a Option<toml::Value>,
+) -> Result<Option<Section<'a>>, FileError> {
+    match v {
+        None => Ok(None),
+        Some(toml::Value::Table(t)) => Ok(Some(Section { name, table: t })),
+        Some(_) => Err(file.error("", name, "must be a table (a [section])")),
+    }
+}
+
+fn check_keys(file: &DesignFile, s: &Section, allowed: &[&str]) -> Result<(), FileError> {
+    for k in s.table.keys() {
+        if !allowed.contains(&k.as_str()) {
+            return Err(file.error(
+                s.name,
+                k,
+                format!("unknown key; expected one of: {}", allowed.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Parses `"-2+1j"`, `"3j"`, `"-0.5"`, `"1-2i"` into a complex number.
+pub fn parse_complex(text: &str) -> Option<Complex<f64>> {
+    let s: String = text.chars().filter(|c| !c.is_whitespace()).collect();
+    if s.is_empty() {
+        return None;
+    }
+    let Some(body) = s.strip_suffix('j').or_else(|| s.strip_suffix('i')) else {
+        return s.parse::<f64>().ok().filter(|x| x.is_finite()).map(|re| Complex::new(re, 0.0));
+    };
+    // Split at the last sign that is not leading and not an exponent sign.
+    let bytes = body.as_bytes();
+    let split = (1..bytes.len())
+        .rev()
+        .find(|&i| (bytes[i] == b'+' || bytes[i] == b'-') && !matches!(bytes[i - 1], b'e' | b'E'));
+    let (re, im) = match split {
+        Some(i) => (&body[..i], &body[i..]),
+        None => ("0", body),
+    };
+    let re: f64 = re.parse().ok()?;
+    let im: f64 = match im {
+        "" | "+" => 1.0,
+        "-" => -1.0,
+        x => x.parse().ok()?,
+    };
+    (re.is_finite() && im.is_finite()).then_some(Complex::new(re, im))
+}
+
+fn poles(file: &DesignFile, s: &Section, v: &toml::Value) -> Result<Vec<Complex<f64>>, FileError> {
+    let toml::Value::Array(items) = v else {
+        return Err(file.error(s.name, "poles", "must be a list of poles"));
+    };
+    let number = |x: &toml::Value| match x {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    };
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, item)| {
+            let bad = |what: &str| file.error(s.name, "poles", format!("entry {i}: {what}"));
+            match item {
+                toml::Value::String(t) => parse_complex(t)
+                    .ok_or_else(|| bad(&format!("cannot read \"{t}\" as a number like \"-2+1j\""))),
+                toml::Value::Array(pair) if pair.len() == 2 => match (number(&pair[0]), number(&pair[1])) {
+                    (Some(re), Some(im)) => Ok(Complex::new(re, im)),
+                    _ => Err(bad("a pair must be [re, im] numbers")),
+                },
+                other => number(other)
+                    .map(|re| Complex::new(re, 0.0))
+                    .ok_or_else(|| bad("expected a number, a string like \"-2+1j\" or a pair [re, im]")),
+            }
+        })
+        .collect()
+}
+
+fn string<'a>(file: &DesignFile, s: &Section<'a>, key: &str) -> Result<Option<&'a str>, FileError> {
+    match s.get(key) {
+        None => Ok(None),
+        Some(toml::Value::String(t)) => Ok(Some(t.as_str())),
+        Some(_) => Err(file.error(s.name, key, "must be a string")),
+    }
+}
+
+fn options(file: &DesignFile, s: &Section) -> Result<PlaceOptions, FileError> {
+    let mut o = PlaceOptions::default();
+    if let Some(m) = string(file, s, "method")? {
+        o.method = m.parse::<PlacementMethod>().map_err(|e| file.error(s.name, "method", e.to_string()))?;
+    }
+    Ok(o)
+}
+
+/// Maps s-plane poles to the design domain when `poles_domain = "continuous"` on a discrete design.
+fn map_domain(
+    file: &DesignFile,
+    s: &Section,
+    p: Vec<Complex<f64>>,
+    ts: Option<f64>,
+) -> Result<Vec<Complex<f64>>, FileError> {
+    match string(file, s, "poles_domain")? {
+        None => Ok(p),
+        Some("continuous") => Ok(match ts {
+            Some(ts) => p.into_iter().map(|z| (z * ts).exp()).collect(),
+            None => p,
+        }),
+        Some("discrete") => {
+            if ts.is_none() {
+                return Err(file.error(
+                    s.name,
+                    "poles_domain",
+                    "discrete poles need a discrete model or [discretize]",
+                ));
+            }
+            Ok(p)
+        }
+        Some(other) => Err(file.error(
+            s.name,
+            "poles_domain",
+            format!("unknown domain \"{other}\"; expected \"continuous\" or \"discrete\""),
+        )),
+    }
+}
+
+/// Runs the subcommand.
+pub fn run(args: &DesignArgs) -> Result<(), CliError> {
+    if !(args.separation_tolerance.is_finite() && args.separation_tolerance > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--separation-tolerance must be positive and finite, got {}",
+            args.separation_tolerance
+        )));
+    }
+    let file = design_file::load(&args.file)?;
+    let out = design(&file, args.separation_tolerance)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&out).map_err(|e| CliError::Internal(e.to_string()))?);
+        return Ok(());
+    }
+    print_human(&out);
+    Ok(())
+}
+
+/// The designs a file asks for.
+///
+/// # Errors
+/// File errors (exit 2) for malformed sections; computation errors (exit 1) from the design.
+pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliError> {
+    let ctrl = section(file, "controller", &file.controller)?;
+    let obs = section(file, "observer", &file.observer)?;
+    if ctrl.is_none() && obs.is_none() {
+        return Err(CliError::File(file.error(
+            "",
+            "observer",
+            "the design file needs an [observer] or [controller] section",
+        )));
+    }
+    let model = match file.discrete_model(None)? {
+        Some(d) => Model::Discrete(d),
+        None => file.model()?,
+    };
+    let ts = match &model {
+        Model::Discrete(d) => Some(d.ts()),
+        Model::Continuous(_) => None,
+    };
+    let domain = if ts.is_some() { TimeDomain::Discrete } else { TimeDomain::Continuous };
+
+    let mut controller = None;
+    let mut controller_poles = None;
+    if let Some(s) = &ctrl {
+        check_keys(file, s, &["poles", "method", "poles_domain"])?;
+        let v = s.get("poles").ok_or_else(|| file.error("controller", "poles", "is required"))?;
+        let p = map_domain(file, s, poles(file, s, v)?, ts)?;
+        let o = options(file, s)?;
+        controller = Some(state_feedback(&model, &p, &o)?);
+        controller_poles = Some(p);
+    }
+
+    let mut observer = None;
+    if let Some(s) = &obs {
+        check_keys(file, s, &["poles", "speed_factor", "deadbeat", "form", "method", "poles_domain"])?;
+        let form = match string(file, s, "form")? {
+            None | Some("predictor") => ObserverForm::Predictor,
+            Some("current") => ObserverForm::Current,
+            Some(other) => {
+                return Err(CliError::File(file.error(
+                    "observer",
+                    "form",
+                    format!("unknown form \"{other}\"; expected \"predictor\" or \"current\""),
+                )))
+            }
+        };
+        let deadbeat = match s.get("deadbeat") {
+            None => false,
+            Some(toml::Value::Boolean(b)) => *b,
+            Some(_) => {
+                return Err(CliError::File(file.error("observer", "deadbeat", "must be true or false")))
+            }
+        };
+        let given = [s.get("poles").is_some(), s.get("speed_factor").is_some(), deadbeat];
+        if given.iter().filter(|&&g| g).count() != 1 {
+            return Err(CliError::File(file.error(
+                "observer",
+                "poles",
+                "give exactly one of `poles`, `speed_factor` (with a [controller]) or `deadbeat = true`",
+            )));
+        }
+        let p = if let Some(v) = s.get("poles") {
+            map_domain(file, s, poles(file, s, v)?, ts)?
+        } else if let Some(v) = s.get("speed_factor") {
+            let factor = match v {
+                toml::Value::Float(f) => *f,
+                toml::Value::Integer(i) => *i as f64,
+                _ => return Err(CliError::File(file.error("observer", "speed_factor", "must be a number"))),
+            };
+            let base = controller_poles.as_ref().ok_or_else(|| {
+                file.error(
+                    "observer",
+                    "speed_factor",
+                    "needs a [controller] section with poles to be faster than",
+                )
+            })?;
+            faster_poles(base, factor, domain)
+                .map_err(|e| file.error("observer", "speed_factor", e.to_string()))?
+        } else {
+            if ts.is_none() {
+                return Err(CliError::File(file.error(
+                    "observer",
+                    "deadbeat",
+                    "a deadbeat observer needs a discrete model or a [discretize] section",
+                )));
+            }
+            vec![Complex::new(0.0, 0.0); model.a().nrows()]
+        };
+        let o = options(file, s)?;
+        observer = Some(observer_gain(&model, &p, form, &o)?);
+    }
+
+    let separation = match (&controller, &observer) {
+        (Some(k), Some(l)) => Some(separation(k, l, tolerance)?),
+        _ => None,
+    };
+    Ok(DesignOutput {
+        name: file.name.clone(),
+        domain: if ts.is_some() { "discrete" } else { "continuous" },
+        ts,
+        controller,
+        observer,
+        separation,
+    })
+}
+
+fn print_report(r: &PlacementReport) {
+    println!("  method: {:?}, iterations: {}", r.method, r.iterations);
+    println!("  requested -> achieved poles:");
+    for (p, q) in r.requested.iter().zip(&r.achieved) {
+        println!("    {:>24} -> {}", report::complex(*p), report::complex(*q));
+    }
+    println!("  largest relative pole error: {:.3e}", r.max_relative_pole_error);
+    println!("  kappa(X) (eigenvector condition): {:.6e}", r.eigenvector_condition);
+    println!("  gain norm (Frobenius): {}", report::number(r.gain_norm));
+    if r.warnings.is_empty() {
+        println!("  warnings: none");
+    }
+    for w in &r.warnings {
+        println!("  warning: {w}");
+    }
+}
+
+fn print_human(out: &DesignOutput) {
+    if let Some(name) = &out.name {
+        println!("design: {name}");
+    }
+    match out.ts {
+        Some(ts) => println!("domain: discrete, Ts = {} s", report::number(ts)),
+        None => println!("domain: continuous"),
+    }
+    if let Some(k) = &out.controller {
+        println!("\ncontroller u = -K x, closed loop A - B K:");
+        println!("K =");
+        print!("{}", report::matrix(&k.gain, 2));
+        print_report(&k.report);
+    }
+    if let Some(l) = &out.observer {
+        let (name, dynamics) = match l.form {
+            ObserverForm::Predictor => ("L", "A - L C"),
+            ObserverForm::Current => ("M", "(I - M C) Ad"),
+        };
+        println!("\nobserver ({:?} form), error dynamics {dynamics}:", l.form);
+        println!("{name} =");
+        print!("{}", report::matrix(&l.gain, 2));
+        print_report(&l.report);
+    }
+    if let Some(s) = &out.separation {
+        println!(
+            "\nseparation: spectrum of the (x, x̂) loop vs eig(A - B K) ∪ eig(error dynamics): largest relative mismatch {:.3e} (tolerance {:.1e}) -> {}",
+            s.max_relative_mismatch,
+            s.tolerance,
+            if s.holds { "holds" } else { "DOES NOT HOLD" }
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_complex;
+    use luenberger::Complex;
+
+    #[test]
+    fn complex_strings() {
+        assert_eq!(parse_complex("-2+1j"), Some(Complex::new(-2.0, 1.0)));
+        assert_eq!(parse_complex(" -2 - 1.5j "), Some(Complex::new(-2.0, -1.5)));
+        assert_eq!(parse_complex("3j"), Some(Complex::new(0.0, 3.0)));
+        assert_eq!(parse_complex("-j"), Some(Complex::new(0.0, -1.0)));
+        assert_eq!(parse_complex("1e-3+2e-3i"), Some(Complex::new(1e-3, 2e-3)));
+        assert_eq!(parse_complex("-0.5"), Some(Complex::new(-0.5, 0.0)));
+        assert_eq!(parse_complex("abc"), None);
+        assert_eq!(parse_complex("nan"), None);
+        assert_eq!(parse_complex(""), None);
+    }
+}
