@@ -10,8 +10,12 @@
 #![deny(missing_docs)]
 
 pub mod design;
+pub mod discretize;
 pub mod error;
+pub mod expm;
+pub mod gramian;
 pub mod linalg;
+pub mod observability;
 pub mod serde_rows;
 pub mod state_space;
 pub mod validate;
