@@ -6,8 +6,12 @@
 
 use luenberger::discretize::{discretize, Method};
 use luenberger::observability::{self, AnalysisOptions};
-use luenberger::{Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use luenberger::pole_placement::{PartialPlacement, PlaceOptions, TimeDomain};
+use luenberger::{Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm, PlacementMethod};
+use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+mod observer;
+
+use numpy::PyArray1;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -39,7 +43,6 @@ fn to_py<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Out2<'py> {
     numpy::ndarray::Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py)
 }
 
-#[allow(dead_code)]
 fn poles(re: &PyReadonlyArray1<'_, f64>, im: &PyReadonlyArray1<'_, f64>) -> PyResult<Vec<Complex<f64>>> {
     let (re, im) = (re.as_array(), im.as_array());
     if re.len() != im.len() {
@@ -48,15 +51,6 @@ fn poles(re: &PyReadonlyArray1<'_, f64>, im: &PyReadonlyArray1<'_, f64>) -> PyRe
     Ok(re.iter().zip(im.iter()).map(|(&r, &i)| Complex::new(r, i)).collect())
 }
 
-#[allow(dead_code)]
-fn complex_out<'py>(
-    py: Python<'py>,
-    v: &[Complex<f64>],
-) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
-    let re: Vec<f64> = v.iter().map(|c| c.re).collect();
-    let im: Vec<f64> = v.iter().map(|c| c.im).collect();
-    (PyArray1::from_vec(py, re), PyArray1::from_vec(py, im))
-}
 
 /// A continuous model, or a discrete one when `dt` is given.
 enum AnyModel {
@@ -197,6 +191,230 @@ fn controllability_report(
     json(&report)
 }
 
+#[allow(clippy::too_many_arguments)]
+fn place_options(
+    method: &str,
+    maxiter: Option<usize>,
+    rtol: Option<f64>,
+    alpha: Option<f64>,
+    discrete: bool,
+) -> PyResult<PlaceOptions> {
+    let method: PlacementMethod = method.parse().map_err(err)?;
+    let mut opts = PlaceOptions::with_method(method);
+    if let Some(it) = maxiter {
+        opts.max_iterations = it;
+    }
+    if let Some(r) = rtol {
+        opts.relative_tolerance = r;
+    }
+    if let Some(alpha) = alpha {
+        let domain = if discrete { TimeDomain::Discrete } else { TimeDomain::Continuous };
+        opts.partial = Some(PartialPlacement { domain, alpha });
+    }
+    Ok(opts)
+}
+
+/// K with eig(A - B K) = poles; returns (K, report JSON).
+#[pyfunction]
+#[pyo3(signature = (a, b, poles_re, poles_im, method, maxiter=None, rtol=None, alpha=None, dtime=false))]
+#[allow(clippy::too_many_arguments)]
+fn place<'py>(
+    py: Python<'py>,
+    a: Array2<'py>,
+    b: Array2<'py>,
+    poles_re: PyReadonlyArray1<'py, f64>,
+    poles_im: PyReadonlyArray1<'py, f64>,
+    method: &str,
+    maxiter: Option<usize>,
+    rtol: Option<f64>,
+    alpha: Option<f64>,
+    dtime: bool,
+) -> PyResult<(Out2<'py>, String)> {
+    let p = poles(&poles_re, &poles_im)?;
+    let opts = place_options(method, maxiter, rtol, alpha, dtime)?;
+    let (a, b) = (mat(&a), mat(&b));
+    let (k, report) = py.detach(|| luenberger::place(&a, &b, &p, &opts)).map_err(err)?;
+    Ok((to_py(py, &k), json(&report)?))
+}
+
+fn design_model(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, dt: Option<f64>) -> luenberger::Result<Model> {
+    Ok(match dt {
+        None => Model::Continuous(ContinuousStateSpace::new(a, b, c, None)?),
+        Some(ts) => Model::Discrete(DiscreteStateSpace::new(a, b, c, None, ts)?),
+    })
+}
+
+/// Observer gain for (A, C); returns (gain, report JSON).
+#[pyfunction]
+#[pyo3(signature = (a, c, poles_re, poles_im, form, dt, method, maxiter=None, rtol=None))]
+#[allow(clippy::too_many_arguments)]
+fn observer_gain<'py>(
+    py: Python<'py>,
+    a: Array2<'py>,
+    c: Array2<'py>,
+    poles_re: PyReadonlyArray1<'py, f64>,
+    poles_im: PyReadonlyArray1<'py, f64>,
+    form: &str,
+    dt: Option<f64>,
+    method: &str,
+    maxiter: Option<usize>,
+    rtol: Option<f64>,
+) -> PyResult<(Out2<'py>, String)> {
+    let p = poles(&poles_re, &poles_im)?;
+    let form = match form.trim().to_ascii_lowercase().as_str() {
+        "predictor" => ObserverForm::Predictor,
+        "current" | "filter" => ObserverForm::Current,
+        other => {
+            return Err(LuenbergerError::new_err(format!(
+                "unknown observer form `{other}`; expected one of: predictor, current"
+            )))
+        }
+    };
+    let opts = place_options(method, maxiter, rtol, None, dt.is_some())?;
+    let (a, c) = (mat(&a), mat(&c));
+    // B does not enter the observer gain; a zero column makes the model well formed.
+    let b = DMatrix::zeros(a.nrows(), 1);
+    let design = py
+        .detach(|| design_model(a, b, c, dt).and_then(|m| luenberger::observer_gain(&m, &p, form, &opts)))
+        .map_err(err)?;
+    Ok((to_py(py, &design.gain), json(&design.report)?))
+}
+
+/// The runtime observer (`luenberger-runtime`), driven from Python.
+#[pyclass(name = "_RuntimeObserver", module = "luenberger._core")]
+struct RuntimeObserver {
+    inner: Box<dyn observer::DynObserver>,
+    nx: usize,
+    nu: usize,
+    ny: usize,
+}
+
+fn check_len(what: &str, v: &[f64], n: usize) -> PyResult<()> {
+    if v.len() != n {
+        return Err(LuenbergerError::new_err(format!("{what} has length {}, expected {n}", v.len())));
+    }
+    if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(LuenbergerError::new_err(format!("{what} has a non-finite entry {x} at {i}")));
+    }
+    Ok(())
+}
+
+#[pymethods]
+impl RuntimeObserver {
+    #[new]
+    #[pyo3(signature = (a, b, c, d, gain, form, x0, u0, y0))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        a: Array2<'_>,
+        b: Array2<'_>,
+        c: Array2<'_>,
+        d: Option<Array2<'_>>,
+        gain: Array2<'_>,
+        form: &str,
+        x0: Option<PyReadonlyArray1<'_, f64>>,
+        u0: Option<PyReadonlyArray1<'_, f64>>,
+        y0: Option<PyReadonlyArray1<'_, f64>>,
+    ) -> PyResult<Self> {
+        let sys = ContinuousStateSpace::new(mat(&a), mat(&b), mat(&c), d.as_ref().map(mat)).map_err(err)?;
+        let (nx, nu, ny) = (sys.states(), sys.inputs(), sys.outputs());
+        let l = mat(&gain);
+        luenberger::validate::dims("L", &l, Some(nx), Some(ny), "states x outputs").map_err(err)?;
+        luenberger::validate::finite("L", &l).map_err(err)?;
+        let form = match form.trim().to_ascii_lowercase().as_str() {
+            "predictor" => luenberger_runtime::Form::Predictor,
+            "current" | "filter" => luenberger_runtime::Form::Current,
+            other => {
+                return Err(LuenbergerError::new_err(format!(
+                    "unknown observer form `{other}`; expected one of: predictor, current"
+                )))
+            }
+        };
+        let vec_or_zero = |v: Option<PyReadonlyArray1<'_, f64>>, n: usize| -> Vec<f64> {
+            v.map_or_else(|| vec![0.0; n], |v| v.as_array().to_vec())
+        };
+        let (x0, u0, y0) = (vec_or_zero(x0, nx), vec_or_zero(u0, nu), vec_or_zero(y0, ny));
+        check_len("x0", &x0, nx)?;
+        check_len("u0", &u0, nu)?;
+        check_len("y0", &y0, ny)?;
+        let parts = observer::Parts {
+            form,
+            a: sys.a(),
+            b: sys.b(),
+            c: sys.c(),
+            d: sys.d(),
+            gain: &l,
+            x0: &x0,
+            u0: &u0,
+            y0: &y0,
+        };
+        let inner = observer::make(&parts)
+            .ok_or_else(|| {
+                LuenbergerError::new_err(format!(
+                    "no runtime observer is compiled for {nx} states, {nu} inputs, {ny} outputs; supported: {}",
+                    observer::SUPPORTED
+                ))
+            })?
+            .map_err(|e| LuenbergerError::new_err(e.to_string()))?;
+        Ok(RuntimeObserver { inner, nx, nu, ny })
+    }
+
+    fn update(&mut self, y: PyReadonlyArray1<'_, f64>, u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let (y, u) = (y.as_array().to_vec(), u.as_array().to_vec());
+        check_len("y", &y, self.ny)?;
+        check_len("u", &u, self.nu)?;
+        self.inner.update(&y, &u);
+        Ok(())
+    }
+
+    fn predict(&mut self, u: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let u = u.as_array().to_vec();
+        check_len("u", &u, self.nu)?;
+        self.inner.predict(&u);
+        Ok(())
+    }
+
+    fn correct(&mut self, y: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let y = y.as_array().to_vec();
+        check_len("y", &y, self.ny)?;
+        self.inner.correct(&y);
+        Ok(())
+    }
+
+    fn estimate<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.inner.estimate())
+    }
+
+    fn reset(&mut self, xhat0: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let x = xhat0.as_array().to_vec();
+        check_len("xhat0", &x, self.nx)?;
+        self.inner.reset(&x);
+        Ok(())
+    }
+
+    /// Runs update(y[k], u[k]) for every row; returns the estimates after each step (steps x n).
+    fn run<'py>(&mut self, py: Python<'py>, ys: Array2<'py>, us: Array2<'py>) -> PyResult<Out2<'py>> {
+        let (ys, us) = (mat(&ys), mat(&us));
+        if ys.nrows() != us.nrows() || ys.ncols() != self.ny || us.ncols() != self.nu {
+            return Err(LuenbergerError::new_err(format!(
+                "run needs ys (steps x {}) and us (steps x {}) with the same number of rows, got {}x{} and {}x{}",
+                self.ny, self.nu, ys.nrows(), ys.ncols(), us.nrows(), us.ncols()
+            )));
+        }
+        luenberger::validate::finite("ys", &ys).map_err(err)?;
+        luenberger::validate::finite("us", &us).map_err(err)?;
+        let mut out = DMatrix::zeros(ys.nrows(), self.nx);
+        for k in 0..ys.nrows() {
+            let y: Vec<f64> = ys.row(k).iter().copied().collect();
+            let u: Vec<f64> = us.row(k).iter().copied().collect();
+            self.inner.update(&y, &u);
+            for (j, v) in self.inner.estimate().into_iter().enumerate() {
+                out[(k, j)] = v;
+            }
+        }
+        Ok(to_py(py, &out))
+    }
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("LuenbergerError", m.py().get_type::<LuenbergerError>())?;
@@ -206,5 +424,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(obsv, m)?)?;
     m.add_function(wrap_pyfunction!(observability_report, m)?)?;
     m.add_function(wrap_pyfunction!(controllability_report, m)?)?;
+    m.add_function(wrap_pyfunction!(place, m)?)?;
+    m.add_class::<RuntimeObserver>()?;
+    m.add_function(wrap_pyfunction!(observer_gain, m)?)?;
     Ok(())
 }

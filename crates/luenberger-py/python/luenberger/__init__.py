@@ -22,12 +22,16 @@ import numpy as np
 
 from . import _core
 from ._core import LuenbergerError
-from ._normalize import matrix, optional_matrix
-from ._report import Report
+from ._normalize import matrix, optional_matrix, poles as _poles, vector
+from ._report import PlacementResult, Report
 
 __all__ = [
     "LuenbergerError",
     "Report",
+    "PlacementResult",
+    "place",
+    "observer_gain",
+    "Observer",
     "c2d",
     "ctrb",
     "obsv",
@@ -141,3 +145,175 @@ def controllability(A, B, dt=None, *, rank_tol=None, pbh_tol=None, staircase_tol
     return Report.from_json(
         _core.controllability_report(matrix(A, "A"), matrix(B, "B", vector_as="column"), _dt(dt), rank_tol,
                                      pbh_tol, staircase_tol, float(margin)))
+
+
+def _method(method) -> str:
+    if not isinstance(method, str):
+        raise LuenbergerError(f"method must be a string, got {method!r}")
+    return method
+
+
+def place(A, B, poles, method: str = "auto", *, maxiter: Optional[int] = None, rtol: Optional[float] = None,
+          alpha: Optional[float] = None, dtime: bool = False) -> PlacementResult:
+    """State-feedback gain ``K`` such that ``eig(A - B K) = poles`` (``u = -K x``).
+
+    Parameters
+    ----------
+    A, B : array_like
+        The pair; a 1-D ``B`` is a column.
+    poles : array_like of complex
+        ``n`` poles; complex poles must come with their conjugates.
+    method : {"auto", "robust", "schur", "ackermann"}
+        ``auto`` (default): robust eigenstructure assignment (Kautsky-Nichols-Van Dooren / Tits-Yang
+        family, minimizing the eigenvector condition number) where it applies, Varga's Schur method
+        when a pole is repeated more often than rank(B) (which scipy, python-control and MATLAB
+        refuse); ``ackermann`` is single-input only and numerically poor (a test oracle).
+    maxiter, rtol : optional
+        Iteration bound and relative stopping tolerance of the robust iteration; hitting the bound
+        is reported in ``warnings``, not raised.
+    alpha, dtime : optional
+        Partial placement (``method="schur"``, as ``control.place_varga``): eigenvalues of ``A`` with
+        ``Re < alpha`` (or ``|z| < alpha`` when ``dtime``) are kept; ``poles`` replace the others.
+
+    Returns
+    -------
+    PlacementResult
+        ``.gain``, ``.achieved_poles``, ``.requested_poles`` and the report fields. MIMO gains are
+        not unique: compare poles, not gains, with other tools.
+
+    Raises
+    ------
+    LuenbergerError
+        Wrong shapes, NaN/inf, pole count != n, unpaired complex poles, an uncontrollable mode not
+        among the poles, multiplicity above rank(B) with ``method="robust"``, unknown method.
+
+    Examples
+    --------
+    >>> import numpy as np, luenberger
+    >>> r = luenberger.place([[0, 1], [0, 0]], [0, 1], [-1, -2])
+    >>> np.round(r.gain, 12).tolist()
+    [[2.0, 3.0]]
+    >>> sorted(np.round(r.achieved_poles.real, 12).tolist())
+    [-2.0, -1.0]
+    """
+    a = matrix(A, "A")
+    b = matrix(B, "B", vector_as="column")
+    re, im = _poles(poles)
+    k, report = _core.place(a, b, re, im, _method(method), None if maxiter is None else int(maxiter),
+                            None if rtol is None else float(rtol), None if alpha is None else float(alpha),
+                            bool(dtime))
+    return PlacementResult(k, report)
+
+
+def observer_gain(A, C, poles, form: str = "predictor", dt: Optional[float] = None, method: str = "auto", *,
+                  maxiter: Optional[int] = None, rtol: Optional[float] = None) -> PlacementResult:
+    """Observer gain by duality: ``eig(A - L C) = poles`` (predictor form).
+
+    Parameters
+    ----------
+    A, C : array_like
+        The pair; for a discrete observer ``A`` is the discrete ``Ad``. A 1-D ``C`` is a row.
+    poles : array_like of complex
+        Error-dynamics poles.
+    form : {"predictor", "current"}
+        ``predictor``: ``xhat[k+1] = Ad xhat + Bd u + L (y - C xhat - D u)``, error dynamics
+        ``Ad - L C`` (also the continuous-time observer). ``current`` (discrete only): the filter
+        form ``xhat[k] = xbar + M (y[k] - C xbar - D u[k])``, error dynamics ``(I - M C) Ad``, poles
+        placed on the pair ``(Ad, C Ad)``.
+    dt : float, optional
+        Sample time; ``None`` means continuous time. It decides what "stable" means in the
+        warnings (unstable requested poles are allowed but warned) and is required for ``current``.
+    method, maxiter, rtol
+        As in :func:`place`.
+
+    Returns
+    -------
+    PlacementResult
+        ``.gain`` is ``L`` (n x p) or ``M``; ``.achieved_poles`` are the eigenvalues of the error
+        dynamics.
+
+    Examples
+    --------
+    >>> import numpy as np, luenberger
+    >>> r = luenberger.observer_gain([[0, 1], [0, 0]], [1, 0], [-2, -2])
+    >>> np.round(r.gain, 10).ravel().tolist()
+    [4.0, 4.0]
+    """
+    a = matrix(A, "A")
+    c = matrix(C, "C")
+    re, im = _poles(poles)
+    if not isinstance(form, str):
+        raise LuenbergerError(f"form must be 'predictor' or 'current', got {form!r}")
+    gain, report = _core.observer_gain(a, c, re, im, form, _dt(dt), _method(method),
+                                       None if maxiter is None else int(maxiter),
+                                       None if rtol is None else float(rtol))
+    return PlacementResult(gain, report)
+
+
+def _optional_vector(x, name):
+    return None if x is None else vector(x, name)
+
+
+class Observer:
+    """The deployed observer step (the no_std ``luenberger-runtime`` itself), driven from Python.
+
+    ``Observer(Ad, Bd, C, L, D=None, form="predictor", x0=None, u0=None, y0=None)`` builds the
+    discrete observer for the model ``x[k+1] = Ad x + Bd u, y = C x + D u`` in deviation
+    coordinates around the operating point ``(x0, u0, y0)`` (zeros by default), so
+    :meth:`update` takes raw measurements and raw inputs and :meth:`estimate` returns the raw
+    state estimate.
+
+    * ``form="predictor"``: ``update(y[k], u[k])`` computes
+      ``xhat[k+1] = Ad xhat + Bd u + L (y - C xhat - D u)`` (error dynamics ``Ad - L C``).
+    * ``form="current"``: ``update(y[k], u[k])`` computes ``xbar = Ad xhat[k-1] + Bd u[k-1]``, then
+      ``xhat[k] = xbar + M (y[k] - C xbar - D u[k])`` (error dynamics ``(I - M C) Ad``).
+
+    The arithmetic is the runtime's, bit for bit (the same Rust code runs), for ``n <= 4`` states
+    with up to 4 inputs and outputs and for robot sizes ``(2k, k, k)``, ``k = 1..7``; other sizes
+    raise :class:`LuenbergerError`.
+
+    Examples
+    --------
+    >>> import numpy as np, luenberger
+    >>> A = [[1.0, 2, 3], [4, 5, 6], [7, 8, 9]]; B = [10.0, 11, 12]
+    >>> C = [[16.0, 17, 18], [19, 20, 21]]; D = [[22.0], [23]]
+    >>> L = [[24.0, 25], [26, 27], [28, 29]]
+    >>> obs = luenberger.Observer(A, B, C, L, D=D)
+    >>> obs.reset([1, 2, 3]); obs.update([5, 6], [4])
+    >>> obs.estimate().tolist()
+    [-9634.0, -10402.0, -11170.0]
+    """
+
+    def __init__(self, A, B, C, L, D=None, form: str = "predictor", x0=None, u0=None, y0=None):
+        if not isinstance(form, str):
+            raise LuenbergerError(f"form must be 'predictor' or 'current', got {form!r}")
+        self._inner = _core._RuntimeObserver(
+            matrix(A, "A"), matrix(B, "B", vector_as="column"), matrix(C, "C"), optional_matrix(D, "D"),
+            matrix(L, "L", vector_as="column"), form, _optional_vector(x0, "x0"), _optional_vector(u0, "u0"),
+            _optional_vector(y0, "y0"))
+        self.form = form
+
+    def update(self, y, u) -> None:
+        """One step with the raw measurement ``y[k]`` and the raw input ``u[k]`` of the same sample."""
+        self._inner.update(vector(y, "y"), vector(u, "u"))
+
+    def correct(self, y) -> None:
+        """Split step, first half: take the raw measurement of this sample."""
+        self._inner.correct(vector(y, "y"))
+
+    def predict(self, u) -> None:
+        """Split step, second half: advance one sample with the raw input applied over it."""
+        self._inner.predict(vector(u, "u"))
+
+    def estimate(self) -> np.ndarray:
+        """The raw state estimate (operating point added back)."""
+        return self._inner.estimate()
+
+    def reset(self, xhat0) -> None:
+        """Restart from the raw estimate ``xhat0``."""
+        self._inner.reset(vector(xhat0, "xhat0"))
+
+    def run(self, ys, us) -> np.ndarray:
+        """``update`` for every row of ``ys`` (steps x p) and ``us`` (steps x m); returns the estimates
+        after each step (steps x n). One call into Rust for the whole loop."""
+        return self._inner.run(matrix(ys, "ys", vector_as="column"), matrix(us, "us", vector_as="column"))

@@ -91,3 +91,24 @@ class Report:
 def _short(v: Any) -> str:
     text = repr(v)
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+class PlacementResult(Report):
+    """Result of :func:`luenberger.place` / :func:`luenberger.observer_gain`.
+
+    ``gain`` is the gain matrix (``K`` for ``u = -K x``; ``L`` or ``M`` for observers);
+    ``achieved_poles`` are the eigenvalues of the closed loop (error dynamics), matched pairwise
+    to ``requested_poles``; the other fields are the placement report: ``max_relative_pole_error``,
+    ``eigenvector_condition`` (kappa_2 of the eigenvector matrix X), ``gain_norm``, ``iterations``,
+    ``method`` (the method actually used) and ``warnings``.
+    """
+
+    __slots__ = ()
+
+    def __init__(self, gain: np.ndarray, report_json: str):
+        super().__init__(json.loads(report_json))
+        self._fields["gain"] = gain
+        self._fields["gain_matrix"] = gain  # scipy's name
+        self._fields["achieved_poles"] = self._fields["achieved"]
+        self._fields["requested_poles"] = self._fields["requested"]
+        self._fields["computed_poles"] = self._fields["achieved"]  # scipy's name

@@ -1,0 +1,75 @@
+"""Every documented error case raises LuenbergerError, a ValueError, with the Rust message."""
+
+import numpy as np
+import pytest
+
+import luenberger
+from luenberger import LuenbergerError
+
+A4 = [[0, 7, 0, 0], [0, 0, 0, 7 / 3.0], [0, 0, 0, 0], [0, 0, 0, 0]]
+B4 = [[0, 0], [0, 0], [1, 0], [0, 1]]
+
+
+def test_error_type_is_a_value_error():
+    assert issubclass(LuenbergerError, ValueError)
+
+
+@pytest.mark.parametrize(
+    "call, fragment",
+    [
+        (lambda: luenberger.place(A4, B4, [-1, -2, -3]), "3 poles given for a system with 4 states"),
+        (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4, -5]), "5 poles"),
+        (lambda: luenberger.place(A4, B4, [-2 + 1j, -2 - 1j, -2 + 3j, -2]), "no conjugate"),
+        (lambda: luenberger.place(A4, B4, [-1, -2, np.nan, -4]), "not finite"),
+        (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4], method="bogus"), "bogus"),
+        (lambda: luenberger.place(A4, B4, [-2, -2, -2, -2], method="robust"), "requested 4 times"),
+        (lambda: luenberger.place(np.ones((4, 4)), np.ones((4, 2)), [1, 2, 3, 4]), "uncontrollable"),
+        (lambda: luenberger.place([[1, 2]], [1], [-1]), "square"),
+        (lambda: luenberger.place(A4, [[1, 0], [0, 1]], [-1, -2, -3, -4]), "matrix B has shape 2x2"),
+        (lambda: luenberger.place(np.ones((2, 2, 2)), B4, [-1, -2]), "3-D"),
+        (lambda: luenberger.place([[np.inf, 0], [0, 1]], [1, 1], [-1, -2]), "non-finite"),
+        (lambda: luenberger.place(A4, B4, [[-1, -2], [-3, -4]]), "1-D"),
+        (lambda: luenberger.observer_gain(A4, np.eye(4)[:1], [-1, -2, -3, -4], form="sideways"), "sideways"),
+        (lambda: luenberger.observer_gain(A4, np.eye(4)[:1], [-1, -2, -3, -4], form="current"), "discrete"),
+        (lambda: luenberger.c2d(A4, B4, ts=0.0), "sample time"),
+        (lambda: luenberger.c2d(A4, B4, ts=-1.0), "sample time"),
+        (lambda: luenberger.c2d(A4, B4, ts=float("nan")), "sample time"),
+        (lambda: luenberger.c2d(A4, B4, ts=0.1, method="magic"), "magic"),
+        (lambda: luenberger.c2d(A4, B4, ts=0.1, method="zoh", prewarp=3.0), "prewarp"),
+        (lambda: luenberger.c2d(A4, B4), "sample time"),
+        (lambda: luenberger.c2d([], [], ts=0.1), "empty"),
+        (lambda: luenberger.obsv([[1, 2]], [1]), "square"),
+        (lambda: luenberger.obsv([[1, 2], [2, 3]], [[1], [2]]), "matrix C"),
+        (lambda: luenberger.ctrb([[1, 2], [2, 3]], [[1, 2, 3]]), "matrix B"),
+        (lambda: luenberger.ctrb([[1, 2], [3, 4]], [["a"], ["b"]]), "numbers"),
+        (lambda: luenberger.ctrb([[1, 2], [3]], [1, 1]), "rectangular"),
+        (lambda: luenberger.observability([[1, 2], [3, 4]], [1, 0], dt=0), "sample time"),
+        (lambda: luenberger.Observer(np.eye(2), [[1], [1]], [[1, 0]], [[1], [2], [3]]), "matrix L"),
+        (lambda: luenberger.Observer(np.eye(20), np.ones((20, 1)), np.ones((1, 20)), np.ones((20, 1))),
+         "no runtime observer"),
+    ],
+)
+def test_rejected(call, fragment):
+    with pytest.raises(LuenbergerError) as info:
+        call()
+    assert fragment in str(info.value)
+
+
+def test_observer_step_rejects_wrong_lengths_and_nan():
+    obs = luenberger.Observer(np.eye(2), [[1], [1]], [[1, 0]], [[0.5], [0.1]])
+    with pytest.raises(LuenbergerError, match="y has length 2, expected 1"):
+        obs.update([1.0, 2.0], [0.0])
+    with pytest.raises(LuenbergerError, match="non-finite"):
+        obs.update([np.nan], [0.0])
+    with pytest.raises(LuenbergerError, match="xhat0"):
+        obs.reset([1.0])
+
+
+def test_inputs_are_not_modified():
+    A = np.array([[0.0, 1.0], [0.0, 0.0]])
+    B = np.array([0.0, 1.0])
+    A0, B0 = A.copy(), B.copy()
+    luenberger.place(A, B, [-1, -2])
+    luenberger.c2d(A, B, ts=0.1)
+    np.testing.assert_array_equal(A, A0)
+    np.testing.assert_array_equal(B, B0)
