@@ -415,6 +415,75 @@ impl RuntimeObserver {
     }
 }
 
+/// Linearizes a URDF robot; returns a JSON record (matrices as lists of rows).
+#[pyfunction]
+#[pyo3(signature = (path, q0, qd0=None, tau0=None, joints=None, lock=None, measured=None, mimic="follow", gravity=None, damping="viscous"))]
+#[allow(clippy::too_many_arguments)]
+fn linearize_urdf(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    q0: Vec<f64>,
+    qd0: Option<Vec<f64>>,
+    tau0: Option<Vec<f64>>,
+    joints: Option<Vec<String>>,
+    lock: Option<Vec<(String, f64)>>,
+    measured: Option<Vec<String>>,
+    mimic: &str,
+    gravity: Option<[f64; 3]>,
+    damping: &str,
+) -> PyResult<String> {
+    use luenberger_robot::{Damping, LinearizeOptions, MimicMode, ModelOptions, Workspace};
+    let mimic = match mimic {
+        "follow" => MimicMode::Follow,
+        "lock" => MimicMode::Lock,
+        other => return Err(LuenbergerError::new_err(format!("unknown mimic mode `{other}`; expected follow or lock"))),
+    };
+    let damping = match damping {
+        "viscous" => Damping::Viscous,
+        "rigid_body" | "none" => Damping::RigidBody,
+        other => {
+            return Err(LuenbergerError::new_err(format!(
+                "unknown damping `{other}`; expected viscous or rigid_body"
+            )))
+        }
+    };
+    let mut model_opts = ModelOptions { joints, lock: lock.unwrap_or_default(), mimic, ..ModelOptions::default() };
+    if let Some(g) = gravity {
+        model_opts.gravity = g;
+    }
+    let robot_err = |e: luenberger_robot::RobotError| LuenbergerError::new_err(e.to_string());
+    let lin = py.detach(|| {
+        let model = luenberger_robot::load_urdf_file(&path, &model_opts)?;
+        let mut ws = Workspace::new(&model);
+        let opts = LinearizeOptions {
+            qd0: qd0.map(luenberger::DVector::from_vec),
+            tau0: tau0.map(luenberger::DVector::from_vec),
+            measured,
+            damping,
+        };
+        luenberger_robot::linearize(&model, &mut ws, &luenberger::DVector::from_vec(q0), &opts)
+    });
+    let lin = lin.map_err(robot_err)?;
+    let sys = &lin.system;
+    let rows = luenberger::serde_rows::to_rows;
+    let op = sys.operating_point();
+    let v = |f: fn(&luenberger::OperatingPoint) -> &luenberger::DVector<f64>| {
+        op.map(|o| f(o).as_slice().to_vec()).unwrap_or_default()
+    };
+    let record = serde_json::json!({
+        "A": rows(sys.a()), "B": rows(sys.b()), "C": rows(sys.c()), "D": rows(sys.d()),
+        "x0": v(|o| &o.x), "u0": v(|o| &o.u), "y0": v(|o| &o.y), "drift": v(|o| &o.drift),
+        "equilibrium": lin.equilibrium,
+        "qdd0": lin.qdd0.as_slice(),
+        "tau0_source": format!("{:?}", lin.tau0_source),
+        "coordinates": lin.coordinates,
+        "measured": lin.measured,
+        "friction": lin.friction.iter().map(|f| serde_json::json!({"joint": f.joint, "viscous": f.viscous, "coulomb": f.coulomb})).collect::<Vec<_>>(),
+        "locked": lin.locked.iter().map(|l| serde_json::json!({"joint": l.name, "position": l.position})).collect::<Vec<_>>(),
+    });
+    Ok(record.to_string())
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("LuenbergerError", m.py().get_type::<LuenbergerError>())?;
@@ -426,6 +495,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(controllability_report, m)?)?;
     m.add_function(wrap_pyfunction!(place, m)?)?;
     m.add_class::<RuntimeObserver>()?;
+    m.add_function(wrap_pyfunction!(linearize_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(observer_gain, m)?)?;
     Ok(())
 }

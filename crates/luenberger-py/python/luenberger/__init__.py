@@ -18,6 +18,9 @@ from __future__ import annotations
 
 from typing import Optional, Tuple
 
+import json
+import os
+
 import numpy as np
 
 from . import _core
@@ -32,6 +35,7 @@ __all__ = [
     "place",
     "observer_gain",
     "Observer",
+    "linearize_urdf",
     "c2d",
     "ctrb",
     "obsv",
@@ -317,3 +321,61 @@ class Observer:
         """``update`` for every row of ``ys`` (steps x p) and ``us`` (steps x m); returns the estimates
         after each step (steps x n). One call into Rust for the whole loop."""
         return self._inner.run(matrix(ys, "ys", vector_as="column"), matrix(us, "us", vector_as="column"))
+
+
+def linearize_urdf(path, q0, qd0=None, tau0=None, *, joints=None, lock=None, measured=None, mimic: str = "follow",
+                   gravity=None, damping: str = "viscous") -> Report:
+    """Linearize a fixed-base URDF robot at ``(q0, qd0, tau0)`` with exact (analytic) derivatives.
+
+    ``M(q) qdd + C(q, qd) qd + g(q) = tau`` becomes ``dx/dt = A x + B u``, ``y = C x`` in deviation
+    coordinates around the operating point, state ``x = [q; qdot]``, input ``u = tau``, with
+    ``A = [[0, I], [d qdd/dq, d qdd/d qdot]]`` and ``B = [[0], [M^-1]]``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The URDF file. Revolute, continuous, prismatic and fixed joints; floating and planar
+        joints are refused (fixed-base arms are the scope).
+    q0 : array_like
+        Positions of the modelled joints (state order: the tree order).
+    qd0, tau0 : array_like, optional
+        Velocities (default 0) and joint forces (default gravity compensation ``g(q0)``, so the
+        point is an equilibrium; otherwise the affine term is kept in ``drift``).
+    joints : list of str, optional
+        Modelled joints (default: every movable non-mimic joint); the others are locked.
+    lock : dict or list of (name, position), optional
+        Positions of locked joints (default 0 clamped into the limits).
+    measured : list of str, optional
+        Measured joints (rows of ``C``; default all, ``C = [I 0]``).
+    mimic : {"follow", "lock"}
+    gravity : 3 floats, optional
+        Base-frame gravity, default ``[0, 0, -9.81]``.
+    damping : {"viscous", "rigid_body"}
+        Whether the URDF ``<dynamics damping>`` enters ``A`` (Coulomb friction is only reported).
+
+    Returns
+    -------
+    Report
+        ``A``, ``B``, ``C``, ``D`` (numpy arrays), ``x0``, ``u0``, ``y0``, ``drift``,
+        ``equilibrium``, ``qdd0``, ``coordinates``, ``measured``, ``friction``, ``locked``.
+    """
+    if isinstance(lock, dict):
+        lock = list(lock.items())
+    lock_list = None if lock is None else [(str(name), float(pos)) for name, pos in lock]
+    opt = (lambda v, name: None if v is None else vector(v, name).tolist())
+    text = _core.linearize_urdf(os.fspath(path), vector(q0, "q0").tolist(), opt(qd0, "qd0"), opt(tau0, "tau0"),
+                                None if joints is None else [str(j) for j in joints], lock_list,
+                                None if measured is None else [str(m) for m in measured], str(mimic),
+                                None if gravity is None else [float(g) for g in vector(gravity, "gravity")],
+                                str(damping))
+    raw = json.loads(text)
+    for key in ("A", "B", "C", "D"):
+        raw[key] = np.array(raw[key], dtype=float).reshape(len(raw[key]), -1) if raw[key] else np.zeros((0, 0))
+    for key in ("x0", "u0", "y0", "drift", "qdd0"):
+        raw[key] = np.array(raw[key], dtype=float)
+    rep = Report.__new__(Report)
+    object.__setattr__(rep, "_raw", {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in raw.items()})
+    object.__setattr__(rep, "_fields", {k: (v if isinstance(v, np.ndarray) else Report(v) if isinstance(v, dict)
+                                             else [Report(x) if isinstance(x, dict) else x for x in v]
+                                             if isinstance(v, list) else v) for k, v in raw.items()})
+    return rep
