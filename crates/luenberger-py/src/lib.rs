@@ -7,7 +7,9 @@
 use luenberger::discretize::{discretize, Method};
 use luenberger::observability::{self, AnalysisOptions};
 use luenberger::pole_placement::{PartialPlacement, PlaceOptions, TimeDomain};
-use luenberger::{Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm, PlacementMethod};
+use luenberger::{
+    Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm, PlacementMethod,
+};
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 mod observer;
 
@@ -31,7 +33,8 @@ fn err(e: luenberger::Error) -> PyErr {
 }
 
 fn json<T: serde::Serialize>(value: &T) -> PyResult<String> {
-    serde_json::to_string(value).map_err(|e| LuenbergerError::new_err(format!("cannot serialize report: {e}")))
+    serde_json::to_string(value)
+        .map_err(|e| LuenbergerError::new_err(format!("cannot serialize report: {e}")))
 }
 
 fn mat(a: &Array2<'_>) -> DMatrix<f64> {
@@ -51,14 +54,19 @@ fn poles(re: &PyReadonlyArray1<'_, f64>, im: &PyReadonlyArray1<'_, f64>) -> PyRe
     Ok(re.iter().zip(im.iter()).map(|(&r, &i)| Complex::new(r, i)).collect())
 }
 
-
 /// A continuous model, or a discrete one when `dt` is given.
 enum AnyModel {
     Continuous(ContinuousStateSpace),
     Discrete(DiscreteStateSpace),
 }
 
-fn model(a: &Array2<'_>, b: &Array2<'_>, c: &Array2<'_>, d: Option<&Array2<'_>>, dt: Option<f64>) -> PyResult<AnyModel> {
+fn model(
+    a: &Array2<'_>,
+    b: &Array2<'_>,
+    c: &Array2<'_>,
+    d: Option<&Array2<'_>>,
+    dt: Option<f64>,
+) -> PyResult<AnyModel> {
     let (a, b, c, d) = (mat(a), mat(b), mat(c), d.map(mat));
     Ok(match dt {
         None => AnyModel::Continuous(ContinuousStateSpace::new(a, b, c, d).map_err(err)?),
@@ -108,9 +116,11 @@ fn c2d<'py>(
         _ => {}
     }
     let sys = ContinuousStateSpace::new(mat(&a), mat(&b), mat(&c), d.as_ref().map(mat)).map_err(err)?;
-    let (ad, bd, cd, dd) = py.detach(|| {
-        discretize(&sys, ts, method).map(|s| (s.a().clone(), s.b().clone(), s.c().clone(), s.d().clone()))
-    }).map_err(err)?;
+    let (ad, bd, cd, dd) = py
+        .detach(|| {
+            discretize(&sys, ts, method).map(|s| (s.a().clone(), s.b().clone(), s.c().clone(), s.d().clone()))
+        })
+        .map_err(err)?;
     Ok((to_py(py, &ad), to_py(py, &bd), to_py(py, &cd), to_py(py, &dd)))
 }
 
@@ -126,12 +136,18 @@ fn obsv<'py>(py: Python<'py>, a: Array2<'py>, c: Array2<'py>) -> PyResult<Out2<'
     Ok(to_py(py, &observability::obsv(&mat(&a), &mat(&c)).map_err(err)?))
 }
 
-fn options(rank_tol: Option<f64>, pbh_tol: Option<f64>, staircase_tol: Option<f64>, margin: f64) -> AnalysisOptions {
+fn options(
+    rank_tol: Option<f64>,
+    pbh_tol: Option<f64>,
+    staircase_tol: Option<f64>,
+    margin: f64,
+) -> AnalysisOptions {
     AnalysisOptions {
         rank_tolerance: rank_tol,
         pbh_tolerance: pbh_tol,
         staircase_tolerance: staircase_tol,
         stability_margin: margin,
+        ..AnalysisOptions::default()
     }
 }
 
@@ -154,10 +170,11 @@ fn observability_report(
     let opts = options(rank_tol, pbh_tol, staircase_tol, margin);
     let report = py
         .detach(|| match dt {
-            None => ContinuousStateSpace::new(a, b, c, None).and_then(|m| observability::observability(&m, &opts)),
-            Some(ts) => {
-                DiscreteStateSpace::new(a, b, c, None, ts).and_then(|m| observability::observability(&m, &opts))
+            None => {
+                ContinuousStateSpace::new(a, b, c, None).and_then(|m| observability::observability(&m, &opts))
             }
+            Some(ts) => DiscreteStateSpace::new(a, b, c, None, ts)
+                .and_then(|m| observability::observability(&m, &opts)),
         })
         .map_err(err)?;
     json(&report)
@@ -182,10 +199,10 @@ fn controllability_report(
     let opts = options(rank_tol, pbh_tol, staircase_tol, margin);
     let report = py
         .detach(|| match dt {
-            None => ContinuousStateSpace::new(a, b, c, None).and_then(|m| observability::controllability(&m, &opts)),
-            Some(ts) => {
-                DiscreteStateSpace::new(a, b, c, None, ts).and_then(|m| observability::controllability(&m, &opts))
-            }
+            None => ContinuousStateSpace::new(a, b, c, None)
+                .and_then(|m| observability::controllability(&m, &opts)),
+            Some(ts) => DiscreteStateSpace::new(a, b, c, None, ts)
+                .and_then(|m| observability::controllability(&m, &opts)),
         })
         .map_err(err)?;
     json(&report)
@@ -237,7 +254,12 @@ fn place<'py>(
     Ok((to_py(py, &k), json(&report)?))
 }
 
-fn design_model(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, dt: Option<f64>) -> luenberger::Result<Model> {
+fn design_model(
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    dt: Option<f64>,
+) -> luenberger::Result<Model> {
     Ok(match dt {
         None => Model::Continuous(ContinuousStateSpace::new(a, b, c, None)?),
         Some(ts) => Model::Discrete(DiscreteStateSpace::new(a, b, c, None, ts)?),
@@ -436,7 +458,11 @@ fn linearize_urdf(
     let mimic = match mimic {
         "follow" => MimicMode::Follow,
         "lock" => MimicMode::Lock,
-        other => return Err(LuenbergerError::new_err(format!("unknown mimic mode `{other}`; expected follow or lock"))),
+        other => {
+            return Err(LuenbergerError::new_err(format!(
+                "unknown mimic mode `{other}`; expected follow or lock"
+            )))
+        }
     };
     let damping = match damping {
         "viscous" => Damping::Viscous,
@@ -447,7 +473,8 @@ fn linearize_urdf(
             )))
         }
     };
-    let mut model_opts = ModelOptions { joints, lock: lock.unwrap_or_default(), mimic, ..ModelOptions::default() };
+    let mut model_opts =
+        ModelOptions { joints, lock: lock.unwrap_or_default(), mimic, ..ModelOptions::default() };
     if let Some(g) = gravity {
         model_opts.gravity = g;
     }

@@ -3,8 +3,8 @@
 //! the compiled set are refused with a message listing them (monomorphizing every size would
 //! make the extension huge).
 
-use luenberger_runtime::{Form, LinearModel, Observer, OperatingPoint, RuntimeError};
 use luenberger::DMatrix;
+use luenberger_runtime::{Form, LinearModel, Observer, OperatingPoint, RuntimeError};
 
 /// Object-safe face of `Observer<f64, NX, NU, NY>` over slices (lengths checked by the caller).
 pub trait DynObserver: Send + Sync {
