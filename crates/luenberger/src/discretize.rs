@@ -37,7 +37,7 @@
 //!   Addison-Wesley 1998, ch. 4 and 6 (ZOH, FOH/triangle hold, Tustin with prewarping).
 
 use crate::error::{Error, Result};
-use crate::expm::expm;
+use crate::expm::{expm, expm_block_top};
 use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
 use crate::validate;
 use nalgebra::{DMatrix, DVector};
@@ -221,13 +221,16 @@ fn prewarped_step(w: f64, ts: f64) -> Result<f64> {
 
 type Abcd = (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>);
 
+/// `exp([[A, B], [0, 0]] Ts) = [[Φ, Γ], [0, I]]`, computed on the top rows `[A, B] Ts` only
+/// (the exponential keeps the block structure; see [`crate::expm`]).
 fn zoh(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, d: &DMatrix<f64>, ts: f64) -> Result<Abcd> {
     let (n, m) = (a.nrows(), b.ncols());
-    let mut em = DMatrix::<f64>::zeros(n + m, n + m);
-    em.view_mut((0, 0), (n, n)).copy_from(&(a * ts));
-    em.view_mut((0, n), (n, m)).copy_from(&(b * ts));
-    let e = expm(&em)?;
-    Ok((e.view((0, 0), (n, n)).into_owned(), e.view((0, n), (n, m)).into_owned(), c.clone(), d.clone()))
+    let mut top = DMatrix::<f64>::zeros(n, n + m);
+    top.columns_mut(0, n).copy_from(a);
+    top.columns_mut(n, m).copy_from(b);
+    top *= ts;
+    let (e, _) = expm_block_top(&top)?;
+    Ok((e.columns(0, n).into_owned(), e.columns(n, m).into_owned(), c.clone(), d.clone()))
 }
 
 fn foh(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, d: &DMatrix<f64>, ts: f64) -> Result<Abcd> {

@@ -15,6 +15,15 @@
 //! a non-finite result is an error, not a silent `inf`. Tests compare both against scipy and
 //! against 40-digit references (`tests/expm.rs`).
 //!
+//! # Block-triangular inputs (ZOH)
+//! The core works on the top rows `T = [A₁₁, A₁₂]` (n × N) of an N × N matrix
+//! `M = [[A₁₁, A₁₂], [0, 0]]` whose last `N − n` rows are zero; a square `A` is the case `N = n`.
+//! Every power of `M` keeps the zero bottom rows, the Padé polynomials have bottom rows
+//! `[0, c I]` with a known scalar `c`, the denominator solve reduces to the leading n × n block
+//! and `e^M = [[Φ, Γ], [0, I]]` squares as `[[Φ², Φ Γ + Γ], [0, I]]`. So ZOH at n states and m
+//! inputs costs products of n × n by n × (n + m) instead of (n + m)², with the same Padé degree
+//! and squarings as the full matrix (its 1-norms are those of the top rows).
+//!
 //! # References
 //! * N. J. Higham, "The scaling and squaring method for the matrix exponential revisited",
 //!   SIAM J. Matrix Anal. Appl. 26(4), 1179–1193, 2005.
@@ -114,20 +123,48 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 /// # Errors
 /// As [`expm`].
 pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
-    let n = validate::square("A", a)?;
+    validate::square("A", a)?;
     validate::finite("A", a)?;
+    expm_core(a)
+}
+
+/// Top n rows `[Φ, Γ]` of `e^M` for `M = [[A₁₁, A₁₂], [0, 0]]` given by its top rows
+/// `t = [A₁₁, A₁₂]` (n × N, N ≥ n); the bottom rows of `e^M` are `[0, I]`. See the module
+/// documentation; the result equals that of [`expm_with_info`] on the full N × N matrix.
+///
+/// # Errors
+/// [`Error::Shape`] / [`Error::Empty`] unless `t` is non-empty with at least as many columns as
+/// rows, otherwise as [`expm`].
+pub(crate) fn expm_block_top(t: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
+    validate::non_empty("[A11, A12]", t)?;
+    if t.nrows() > t.ncols() {
+        return Err(Error::Shape {
+            what: "[A11, A12]",
+            expected: format!("at most {} rows", t.ncols()),
+            actual_rows: t.nrows(),
+            actual_cols: t.ncols(),
+        });
+    }
+    validate::finite("[A11, A12]", t)?;
+    expm_core(t)
+}
+
+/// The algorithm on top rows `a` (n × N); the input is finite and non-empty.
+fn expm_core(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
+    let (n, big) = a.shape();
+    // Column sums of the top rows are those of the full matrix (its bottom rows are zero).
     let one_norm = norm1(a);
     let info = |m, s| ExpmInfo { pade_degree: m, squarings: s, one_norm };
-    if n == 1 {
+    if big == 1 {
         let e = DMatrix::from_element(1, 1, a[(0, 0)].exp());
         return finite_result(e).map(|e| (e, info(0, 0)));
     }
     if one_norm == 0.0 {
-        return Ok((DMatrix::identity(n, n), info(0, 0)));
+        return Ok((DMatrix::identity(n, big), info(0, 0)));
     }
-    if (0..n).all(|j| (0..n).all(|i| i == j || a[(i, j)] == 0.0)) {
+    if (0..big).all(|j| (0..n).all(|i| i == j || a[(i, j)] == 0.0)) {
         // Diagonal: exact entrywise; squaring would lose ~s·eps on the small diagonal entries.
-        let e = DMatrix::from_fn(n, n, |i, j| if i == j { a[(i, i)].exp() } else { 0.0 });
+        let e = DMatrix::from_fn(n, big, |i, j| if i == j { a[(i, i)].exp() } else { 0.0 });
         return finite_result(e).map(|e| (e, info(0, 0)));
     }
     if !one_norm.is_finite() {
@@ -135,9 +172,9 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
         return Err(Error::Overflow { what: "matrix exponential (the 1-norm of A overflows)" });
     }
 
-    let ident = DMatrix::<f64>::identity(n, n);
-    let a2 = a * a;
-    let a4 = &a2 * &a2;
+    let ident = DMatrix::<f64>::identity(n, big);
+    let a2 = mul(a, a);
+    let a4 = mul(&a2, &a2);
     let n2 = norm1(&a2);
     let n4 = norm1(&a4);
     let overflow = || Error::Overflow { what: "matrix exponential (the powers of A overflow)" };
@@ -159,7 +196,7 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
         let (u, v) = pade_low(a, &[&ident, &a2, &a4], &B5);
         return solve_and_square(u, v, 0).map(|e| (e, info(5, 0)));
     }
-    let a6 = &a4 * &a2;
+    let a6 = mul(&a4, &a2);
     let n6 = norm1(&a6);
     if !n6.is_finite() {
         return Err(overflow());
@@ -181,7 +218,7 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
         return solve_and_square(u, v, 0).map(|e| (e, info(7, 0)));
     }
     if eta3 <= THETA9 && ell(&abs_powers, one_norm, 9, 0) == 0 {
-        let a8 = &a4 * &a4;
+        let a8 = mul(&a4, &a4);
         let (u, v) = pade_low(a, &[&ident, &a2, &a4, &a6, &a8], &B9);
         return solve_and_square(u, v, 0).map(|e| (e, info(9, 0)));
     }
@@ -196,6 +233,26 @@ pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     let s = s0.saturating_add(ell(&abs_powers, one_norm, 13, s0)).min(MAX_SQUARINGS);
     let (u, v) = pade13_scaled(a, &a2, &a4, &a6, s);
     solve_and_square(u, v, s).map(|e| (e, info(13, s)))
+}
+
+/// Top rows of the product of two block matrices with zero bottom rows: only the leading n
+/// columns of `x` meet non-zero rows of `y`.
+fn mul(x: &DMatrix<f64>, y: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = x.nrows();
+    let mut out = DMatrix::<f64>::zeros(n, y.ncols());
+    out.gemm(1.0, &x.columns(0, n), y, 0.0);
+    out
+}
+
+/// `out ← alpha · top(X Y)` where `X` has zero bottom rows and `Y` has bottom rows `[0, yc I]`:
+/// `top(X Y) = X₁₁ [Y₁₁, Y₁₂] + yc [0, X₁₂]`.
+fn mul_into(out: &mut DMatrix<f64>, alpha: f64, x: &DMatrix<f64>, y: &DMatrix<f64>, yc: f64) {
+    let n = x.nrows();
+    let extra = x.ncols() - n;
+    out.gemm(alpha, &x.columns(0, n), y, 0.0);
+    if extra > 0 {
+        out.columns_mut(n, extra).zip_apply(&x.columns(n, extra), |o, xi| *o += alpha * yc * xi);
+    }
 }
 
 /// 1-norm (largest absolute column sum); NaN if any entry is NaN (`f64::max` would hide it).
@@ -222,8 +279,14 @@ fn norm1_estimate(factors: &[&DMatrix<f64>]) -> f64 {
     if n == 0 {
         return 0.0;
     }
-    let apply = |x: &DVector<f64>| factors.iter().rev().fold(x.clone(), |v, f| *f * v);
-    let apply_t = |x: &DVector<f64>| factors.iter().fold(x.clone(), |v, f| f.tr_mul(&v));
+    // The factors are top rows (r × n) of n × n matrices with zero bottom rows.
+    let pad = |top: DVector<f64>| {
+        let mut v = DVector::<f64>::zeros(n);
+        v.rows_mut(0, top.len()).copy_from(&top);
+        v
+    };
+    let apply = |x: &DVector<f64>| factors.iter().rev().fold(x.clone(), |v, f| pad(*f * v));
+    let apply_t = |x: &DVector<f64>| factors.iter().fold(x.clone(), |v, f| f.tr_mul(&v.rows(0, f.nrows())));
     let mut x = DVector::<f64>::from_element(n, 1.0 / n as f64);
     let mut est = 0.0f64;
     let mut last_j = usize::MAX;
@@ -266,12 +329,13 @@ impl<'a> AbsPowerNorms<'a> {
     }
 
     fn norm_of_power(&self, p: usize) -> f64 {
+        // |A| has zero bottom rows, so vᵀ|A| only reads the first r entries of v.
         let abs_t = self.abs_t.get_or_init(|| self.a.map(f64::abs).transpose());
-        let n = abs_t.nrows();
+        let (n, r) = abs_t.shape();
         let mut v = nalgebra::DVector::<f64>::from_element(n, 1.0);
         let mut w = nalgebra::DVector::<f64>::zeros(n);
         for _ in 0..p {
-            w.gemv(1.0, abs_t, &v, 0.0);
+            w.gemv(1.0, abs_t, &v.rows(0, r), 0.0);
             std::mem::swap(&mut v, &mut w);
         }
         v.max()
@@ -311,19 +375,23 @@ fn ell(abs_powers: &AbsPowerNorms, one_norm: f64, m: usize, s: u32) -> u32 {
     }
 }
 
-/// U and V of the Padé approximant of degree 3, 5, 7 or 9 from the even powers `[I, A², A⁴, …]`.
+/// U and V (top rows) of the Padé approximant of degree 3, 5, 7 or 9 from the even powers
+/// `[I, A², A⁴, …]`. The bottom rows are `[0, 0]` for U and `[0, b₀ I]` for V.
 fn pade_low(a: &DMatrix<f64>, even: &[&DMatrix<f64>], b: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
-    let n = a.nrows();
-    let mut odd = DMatrix::<f64>::zeros(n, n);
-    let mut v = DMatrix::<f64>::zeros(n, n);
+    let (n, big) = a.shape();
+    let mut odd = DMatrix::<f64>::zeros(n, big);
+    let mut v = DMatrix::<f64>::zeros(n, big);
     for (k, p) in even.iter().enumerate() {
         axpy(&mut odd, b[2 * k + 1], p, 1.0);
         axpy(&mut v, b[2 * k], p, 1.0);
     }
-    (a * odd, v)
+    let mut u = DMatrix::<f64>::zeros(n, big);
+    mul_into(&mut u, 1.0, a, &odd, b[1]);
+    (u, v)
 }
 
-/// U and V of the degree-13 approximant of `2^-s A`, with Higham's evaluation in 6 products.
+/// U and V (top rows; bottom rows as in [`pade_low`]) of the degree-13 approximant of `2^-s A`,
+/// with Higham's evaluation in 6 products.
 fn pade13_scaled(
     a: &DMatrix<f64>,
     a2: &DMatrix<f64>,
@@ -331,31 +399,31 @@ fn pade13_scaled(
     a6: &DMatrix<f64>,
     s: u32,
 ) -> (DMatrix<f64>, DMatrix<f64>) {
-    let n = a.nrows();
+    let (n, big) = a.shape();
     let b = &B13;
     let f = 2f64.powi(-(s as i32));
     let (f2, f4, f6) = (f * f, f.powi(4), f.powi(6));
-    let mut w1 = DMatrix::<f64>::zeros(n, n);
+    let mut w1 = DMatrix::<f64>::zeros(n, big);
     axpy(&mut w1, b[13] * f6, a6, 0.0);
     axpy(&mut w1, b[11] * f4, a4, 1.0);
     axpy(&mut w1, b[9] * f2, a2, 1.0);
-    let mut inner = DMatrix::<f64>::zeros(n, n);
-    inner.gemm(f6, a6, &w1, 0.0);
+    let mut inner = DMatrix::<f64>::zeros(n, big);
+    mul_into(&mut inner, f6, a6, &w1, 0.0);
     axpy(&mut inner, b[7] * f6, a6, 1.0);
     axpy(&mut inner, b[5] * f4, a4, 1.0);
     axpy(&mut inner, b[3] * f2, a2, 1.0);
     for i in 0..n {
         inner[(i, i)] += b[1];
     }
-    let mut u = DMatrix::<f64>::zeros(n, n);
-    u.gemm(f, a, &inner, 0.0);
+    let mut u = DMatrix::<f64>::zeros(n, big);
+    mul_into(&mut u, f, a, &inner, b[1]);
 
-    let mut z1 = DMatrix::<f64>::zeros(n, n);
+    let mut z1 = DMatrix::<f64>::zeros(n, big);
     axpy(&mut z1, b[12] * f6, a6, 0.0);
     axpy(&mut z1, b[10] * f4, a4, 1.0);
     axpy(&mut z1, b[8] * f2, a2, 1.0);
-    let mut v = DMatrix::<f64>::zeros(n, n);
-    v.gemm(f6, a6, &z1, 0.0);
+    let mut v = DMatrix::<f64>::zeros(n, big);
+    mul_into(&mut v, f6, a6, &z1, 0.0);
     axpy(&mut v, b[6] * f6, a6, 1.0);
     axpy(&mut v, b[4] * f4, a4, 1.0);
     axpy(&mut v, b[2] * f2, a2, 1.0);
@@ -366,19 +434,23 @@ fn pade13_scaled(
 }
 
 /// `r = (V − U)⁻¹ (V + U)`, evaluated as `I + 2 (V − U)⁻¹ U` so that the identity part is exact
-/// (this matters for small `‖A‖`, where `r ≈ I + A`), then `s` squarings.
+/// (this matters for small `‖A‖`, where `r ≈ I + A`), then `s` squarings; on top rows.
+///
+/// `V − U` has bottom rows `[0, b₀ I]` and `U` zero bottom rows, so the bottom rows of
+/// `(V − U)⁻¹ U` vanish and its top rows solve `(V − U)₁₁ X = U` with the leading n × n block
+/// only. The squarings use `[[P, G], [0, I]]² = [[P², P G + G], [0, I]]`.
 fn solve_and_square(u: DMatrix<f64>, v: DMatrix<f64>, s: u32) -> Result<DMatrix<f64>> {
-    let n = u.nrows();
-    let q = &v - &u;
+    let (n, big) = u.shape();
+    let q = (&v - &u).columns(0, n).into_owned();
     let mut r = crate::lu_blocked::solve(q, u)
         .ok_or(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 })?;
     r *= 2.0;
     for i in 0..n {
         r[(i, i)] += 1.0;
     }
-    let mut tmp = DMatrix::<f64>::zeros(r.nrows(), r.ncols());
+    let mut tmp = DMatrix::<f64>::zeros(n, big);
     for _ in 0..s {
-        tmp.gemm(1.0, &r, &r, 0.0);
+        mul_into(&mut tmp, 1.0, &r, &r, 1.0);
         std::mem::swap(&mut r, &mut tmp);
     }
     finite_result(r)
@@ -396,5 +468,41 @@ fn finite_result(e: DMatrix<f64>) -> Result<DMatrix<f64>> {
         Ok(e)
     } else {
         Err(Error::Overflow { what: "matrix exponential" })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The top-rows path must give the top rows of the full block exponential, over every Padé
+    /// degree and with squarings (scales from 1e-3 to 50).
+    #[test]
+    fn block_top_rows_match_the_full_block_exponential() {
+        let mut state = 99u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let mut degrees = std::collections::BTreeSet::new();
+        for (n, m) in [(1usize, 1usize), (3, 2), (6, 3), (9, 4)] {
+            for scale in [1e-3, 3e-2, 0.3, 1.0, 3.0, 10.0, 50.0] {
+                let top = DMatrix::from_fn(n, n + m, |_, _| scale * next());
+                let mut full = DMatrix::<f64>::zeros(n + m, n + m);
+                full.rows_mut(0, n).copy_from(&top);
+                let (e_full, info_full) = expm_with_info(&full).unwrap();
+                let (e_top, info_top) = expm_block_top(&top).unwrap();
+                assert_eq!(info_full, info_top);
+                degrees.insert(info_top.pade_degree);
+                let diff = (e_full.rows(0, n) - &e_top).amax() / e_full.amax();
+                assert!(diff < 1e-13, "n = {n}, m = {m}, scale = {scale}: {diff:e}");
+            }
+        }
+        assert!(degrees.is_superset(&[3, 5, 7, 9, 13].into()), "degrees covered: {degrees:?}");
+    }
+
+    #[test]
+    fn block_top_rejects_more_rows_than_columns() {
+        assert!(matches!(expm_block_top(&DMatrix::zeros(3, 2)), Err(Error::Shape { .. })));
     }
 }
