@@ -15,7 +15,9 @@ const BLOCK: usize = 24;
 /// Solves `Q X = R` by LU with partial pivoting; `None` when a pivot is exactly zero (singular).
 pub(crate) fn solve(mut q: DMatrix<f64>, mut r: DMatrix<f64>) -> Option<DMatrix<f64>> {
     let n = q.nrows();
-    let mut perm: Vec<usize> = (0..n).collect();
+    // Row interchanges as LAPACK's ipiv: step j swapped rows j and pivots[j]. No allocation for
+    // n ≤ 32 (the small systems where allocations are a visible share of the time).
+    let mut pivots: SmallPivots = SmallPivots::new(n);
     let mut k0 = 0;
     while k0 < n {
         let kb = BLOCK.min(n - k0);
@@ -36,8 +38,8 @@ pub(crate) fn solve(mut q: DMatrix<f64>, mut r: DMatrix<f64>) -> Option<DMatrix<
             }
             if p != j {
                 q.swap_rows(p, j);
-                perm.swap(p, j);
             }
+            pivots.set(j, p);
             // Scale the pivot column and update the rest of the panel, on contiguous columns.
             let data = q.as_mut_slice();
             let pivot = data[j * n + j];
@@ -57,11 +59,11 @@ pub(crate) fn solve(mut q: DMatrix<f64>, mut r: DMatrix<f64>) -> Option<DMatrix<
             }
         }
         if k1 < n {
-            // U12 = L11⁻¹ A12 (unit lower triangular), column by column of A12.
-            let l11 = q.view((k0, k0), (kb, kb)).clone_owned();
-            let data = q.as_mut_slice();
-            for c in k1..n {
-                forward_unit(&l11, &mut data[c * n + k0..c * n + k1]);
+            // U12 = L11⁻¹ A12 (unit lower triangular), column by column of A12; L11 lies in
+            // columns before k1, A12 after, so the two halves of the storage do not overlap.
+            let (left, right) = q.as_mut_slice().split_at_mut(k1 * n);
+            for c in 0..n - k1 {
+                forward_unit(left, n, k0, kb, &mut right[c * n + k0..c * n + k1]);
             }
             // A22 -= L21 U12: the bulk of the work, as one matrix product.
             let l21 = q.view((k1, k0), (n - k1, kb)).clone_owned();
@@ -70,22 +72,22 @@ pub(crate) fn solve(mut q: DMatrix<f64>, mut r: DMatrix<f64>) -> Option<DMatrix<
         }
         k0 = k1;
     }
-    // Apply the row permutation to R.
+    // Apply the row interchanges to R in the order they were made.
     let nrhs = r.ncols();
-    let mut pr = DMatrix::<f64>::zeros(n, nrhs);
-    for (i, &p) in perm.iter().enumerate() {
-        pr.set_row(i, &r.row(p));
+    for j in 0..n {
+        let p = pivots.get(j);
+        if p != j {
+            r.swap_rows(p, j);
+        }
     }
-    r = pr;
     // Forward substitution L Y = P R, block by block.
     let mut k0 = 0;
     while k0 < n {
         let kb = BLOCK.min(n - k0);
         let k1 = k0 + kb;
-        let l11 = q.view((k0, k0), (kb, kb)).clone_owned();
-        let data = r.as_mut_slice();
+        let (lu, data) = (q.as_slice(), r.as_mut_slice());
         for c in 0..nrhs {
-            forward_unit(&l11, &mut data[c * n + k0..c * n + k1]);
+            forward_unit(lu, n, k0, kb, &mut data[c * n + k0..c * n + k1]);
         }
         if k1 < n {
             let l21 = q.view((k1, k0), (n - k1, kb)).clone_owned();
@@ -99,10 +101,9 @@ pub(crate) fn solve(mut q: DMatrix<f64>, mut r: DMatrix<f64>) -> Option<DMatrix<
     while k1 > 0 {
         let kb = BLOCK.min(k1);
         let k0 = k1 - kb;
-        let u11 = q.view((k0, k0), (kb, kb)).clone_owned();
-        let data = r.as_mut_slice();
+        let (lu, data) = (q.as_slice(), r.as_mut_slice());
         for c in 0..nrhs {
-            backward(&u11, &mut data[c * n + k0..c * n + k1]);
+            backward(lu, n, k0, kb, &mut data[c * n + k0..c * n + k1]);
         }
         if k0 > 0 {
             let u01 = q.view((0, k0), (k0, kb)).clone_owned();
@@ -114,14 +115,14 @@ pub(crate) fn solve(mut q: DMatrix<f64>, mut r: DMatrix<f64>) -> Option<DMatrix<
     Some(r)
 }
 
-/// `x ← L⁻¹ x` for the unit lower triangle of the square block `l` (column-oriented, contiguous).
-fn forward_unit(l: &DMatrix<f64>, x: &mut [f64]) {
-    let k = l.nrows();
-    let data = l.as_slice();
+/// `x ← L⁻¹ x` for the unit lower triangle of the diagonal block `k0..k0+k` of the column-major
+/// matrix `data` with leading dimension `ld` (read in place, no copy of the block).
+fn forward_unit(data: &[f64], ld: usize, k0: usize, k: usize, x: &mut [f64]) {
     for j in 0..k {
         let xj = x[j];
         if xj != 0.0 {
-            let col = &data[j * k + j + 1..(j + 1) * k];
+            let start = (k0 + j) * ld + k0;
+            let col = &data[start + j + 1..start + k];
             for (xi, lij) in x[j + 1..k].iter_mut().zip(col) {
                 *xi -= lij * xj;
             }
@@ -129,18 +130,50 @@ fn forward_unit(l: &DMatrix<f64>, x: &mut [f64]) {
     }
 }
 
-/// `x ← U⁻¹ x` for the upper triangle (with diagonal) of the square block `u`.
-fn backward(u: &DMatrix<f64>, x: &mut [f64]) {
-    let k = u.nrows();
-    let data = u.as_slice();
+/// `x ← U⁻¹ x` for the upper triangle (with diagonal) of the diagonal block `k0..k0+k` of `data`.
+fn backward(data: &[f64], ld: usize, k0: usize, k: usize, x: &mut [f64]) {
     for j in (0..k).rev() {
-        let xj = x[j] / data[j * k + j];
+        let start = (k0 + j) * ld + k0;
+        let xj = x[j] / data[start + j];
         x[j] = xj;
         if xj != 0.0 {
-            let col = &data[j * k..j * k + j];
+            let col = &data[start..start + j];
             for (xi, uij) in x[..j].iter_mut().zip(col) {
                 *xi -= uij * xj;
             }
+        }
+    }
+}
+
+/// Pivot indices, on the stack up to [`INLINE_PIVOTS`] rows.
+#[expect(clippy::large_enum_variant, reason = "the inline variant lives on the stack on purpose")]
+enum SmallPivots {
+    Inline([usize; INLINE_PIVOTS]),
+    Heap(Vec<usize>),
+}
+
+const INLINE_PIVOTS: usize = 32;
+
+impl SmallPivots {
+    fn new(n: usize) -> Self {
+        if n <= INLINE_PIVOTS {
+            SmallPivots::Inline(std::array::from_fn(|i| i))
+        } else {
+            SmallPivots::Heap((0..n).collect())
+        }
+    }
+
+    fn set(&mut self, j: usize, p: usize) {
+        match self {
+            SmallPivots::Inline(a) => a[j] = p,
+            SmallPivots::Heap(v) => v[j] = p,
+        }
+    }
+
+    fn get(&self, j: usize) -> usize {
+        match self {
+            SmallPivots::Inline(a) => a[j],
+            SmallPivots::Heap(v) => v[j],
         }
     }
 }
