@@ -1,8 +1,8 @@
 """Argument normalization shared by the public functions.
 
 Lists are accepted wherever arrays are. A 1-D ``B`` is a column and a 1-D ``C`` a row, as
-python-control does; a scalar is a 1x1 matrix. Everything becomes a C-contiguous float64 array
-before it reaches the Rust core, which validates shapes and values and raises
+python-control does; a scalar is a 1x1 matrix. Everything becomes a 2-D float64 array (any memory
+layout: the core copies element by element) before it reaches the Rust core, which validates shapes and values and raises
 :class:`LuenbergerError` (a ``ValueError``) with the Rust message.
 """
 
@@ -15,6 +15,8 @@ from ._core import LuenbergerError
 
 def matrix(x, name: str, vector_as: str = "row") -> np.ndarray:
     """``x`` as a 2-D float64 array; a 1-D input becomes a ``row`` or a ``column``."""
+    if type(x) is np.ndarray and x.ndim == 2 and x.dtype == np.float64:
+        return x  # already what the core takes; the common case, kept cheap
     if x is None:
         raise LuenbergerError(f"matrix {name} is missing")
     try:
@@ -37,7 +39,7 @@ def matrix(x, name: str, vector_as: str = "row") -> np.ndarray:
         arr = arr.reshape(-1, 1) if vector_as == "column" else arr.reshape(1, -1)
     elif arr.ndim > 2:
         raise LuenbergerError(f"matrix {name} must be 1-D or 2-D, got {arr.ndim}-D with shape {arr.shape}")
-    return np.ascontiguousarray(arr)
+    return arr
 
 
 def optional_matrix(x, name: str, vector_as: str = "row"):
