@@ -79,8 +79,8 @@ def test_any_memory_layout_gives_the_same_result(rng):
     # Fortran-ordered, transposed and strided views reach the core without a copy in Python.
     A = rng.standard_normal((8, 8))
     B = rng.standard_normal((6, 4))
-    ref = luenberger.c2d(A[::2, ::2].copy(), B.T[::2].copy(), ts=0.1)
-    got = luenberger.c2d(np.asfortranarray(A)[::2, ::2], B.T[::2], ts=0.1)
+    ref = luenberger.c2d(A[::2, ::2].copy(), B.T[:, ::2].copy(), ts=0.1)
+    got = luenberger.c2d(np.asfortranarray(A)[::2, ::2], B.T[:, ::2], ts=0.1)
     for r, g in zip(ref, got):
         np.testing.assert_array_equal(r, g)
 
