@@ -7,6 +7,7 @@
 use luenberger::discretize::{discretize, Method};
 use luenberger::observability::{self, AnalysisOptions};
 use luenberger::pole_placement::{PartialPlacement, PlaceOptions, TimeDomain};
+use luenberger::reduced_order;
 use luenberger::{
     Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm, PlacementMethod,
 };
@@ -27,6 +28,7 @@ create_exception!(
 
 type Array2<'py> = PyReadonlyArray2<'py, f64>;
 type Out2<'py> = Bound<'py, PyArray2<f64>>;
+type Out1<'py> = Bound<'py, PyArray1<f64>>;
 
 fn err(e: luenberger::Error) -> PyErr {
     LuenbergerError::new_err(e.to_string())
@@ -302,6 +304,60 @@ fn observer_gain<'py>(
     Ok((to_py(py, &design.gain), json(&design.report)?))
 }
 
+/// Reduced-order observer for C = [I 0]; returns (G, F, H, J, report JSON).
+#[pyfunction]
+#[pyo3(signature = (a, b, c, poles_re, poles_im, dt, method, maxiter=None, rtol=None))]
+#[allow(clippy::too_many_arguments)]
+#[allow(clippy::type_complexity)]
+fn reduced_observer_gain<'py>(
+    py: Python<'py>,
+    a: Array2<'py>,
+    b: Array2<'py>,
+    c: Array2<'py>,
+    poles_re: PyReadonlyArray1<'py, f64>,
+    poles_im: PyReadonlyArray1<'py, f64>,
+    dt: Option<f64>,
+    method: &str,
+    maxiter: Option<usize>,
+    rtol: Option<f64>,
+) -> PyResult<(Out2<'py>, Out2<'py>, Out2<'py>, Out2<'py>, String)> {
+    let p = poles(&poles_re, &poles_im)?;
+    let opts = place_options(method, maxiter, rtol, None, dt.is_some())?;
+    let (a, b, c) = (mat(&a), mat(&b), mat(&c));
+    let (design, form) = py
+        .detach(|| {
+            let model = design_model(a, b, c, dt)?;
+            let design = reduced_order::reduced_order_observer(&model, &p, &opts)?;
+            let form = design.gopinath_form()?;
+            Ok::<_, luenberger::Error>((design, form))
+        })
+        .map_err(err)?;
+    Ok((
+        to_py(py, &form.g),
+        to_py(py, &form.f),
+        to_py(py, &form.h),
+        to_py(py, &form.j),
+        json(&design.report)?,
+    ))
+}
+
+/// Poles `factor` times faster: s -> factor·s (continuous), z -> z^factor (discrete).
+#[pyfunction]
+fn faster_poles<'py>(
+    py: Python<'py>,
+    poles_re: PyReadonlyArray1<'py, f64>,
+    poles_im: PyReadonlyArray1<'py, f64>,
+    factor: f64,
+    discrete: bool,
+) -> PyResult<(Out1<'py>, Out1<'py>)> {
+    let p = poles(&poles_re, &poles_im)?;
+    let domain = if discrete { TimeDomain::Discrete } else { TimeDomain::Continuous };
+    let out = luenberger::observer::faster_poles(&p, factor, domain).map_err(err)?;
+    let re: Vec<f64> = out.iter().map(|z| z.re).collect();
+    let im: Vec<f64> = out.iter().map(|z| z.im).collect();
+    Ok((re.into_pyarray(py), im.into_pyarray(py)))
+}
+
 /// The runtime observer (`luenberger-runtime`), driven from Python.
 #[pyclass(name = "_RuntimeObserver", module = "luenberger._core")]
 struct RuntimeObserver {
@@ -524,5 +580,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<RuntimeObserver>()?;
     m.add_function(wrap_pyfunction!(linearize_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(observer_gain, m)?)?;
+    m.add_function(wrap_pyfunction!(reduced_observer_gain, m)?)?;
+    m.add_function(wrap_pyfunction!(faster_poles, m)?)?;
     Ok(())
 }

@@ -41,6 +41,8 @@ __all__ = [
     "obsv",
     "observability",
     "controllability",
+    "reduced_observer_gain",
+    "faster_poles",
 ]
 
 __version__ = "0.1.0"
@@ -252,6 +254,76 @@ def observer_gain(A, C, poles, form: str = "predictor", dt: Optional[float] = No
                                        None if maxiter is None else int(maxiter),
                                        None if rtol is None else float(rtol))
     return PlacementResult(gain, report)
+
+
+def reduced_observer_gain(A, B, C, poles, dt: Optional[float] = None, method: str = "auto", *,
+                          maxiter: Optional[int] = None, rtol: Optional[float] = None) -> PlacementResult:
+    """Reduced-order (Luenberger/Gopinath) observer for ``C = [I 0]``: estimates only the unmeasured states.
+
+    With the state split as ``x = [x1; x2]``, ``x1 = y`` measured (``p`` states) and ``x2`` the
+    ``n - p`` others, the observer is ``z[k+1] = F z + H y + J u``, ``x2_hat = z + G y`` (continuous
+    time: ``dz/dt = F z + H y + J u``), with error dynamics ``F = A22 - G A12`` whose eigenvalues
+    are ``poles`` (placed on the pair ``(A22, A12)`` by duality).
+
+    Parameters
+    ----------
+    A, B, C : array_like
+        The model; ``C`` must be exactly ``[I_p 0]`` (a selection of the first ``p`` states, e.g.
+        positions in the state order ``[q; qdot]``) with ``p < n``. A 1-D ``B`` is a column.
+    poles : array_like of complex
+        ``n - p`` poles of the estimation error of the unmeasured states.
+    dt : float, optional
+        Sample time; ``None`` means continuous time.
+    method, maxiter, rtol
+        As in :func:`place`.
+
+    Returns
+    -------
+    PlacementResult
+        ``.gain`` is ``G`` ((n - p) x p); ``.F``, ``.H``, ``.J`` and ``.G`` are the matrices of the
+        form above; ``.achieved_poles`` the eigenvalues of ``F``.
+
+    Examples
+    --------
+    >>> import numpy as np, luenberger
+    >>> r = luenberger.reduced_observer_gain([[1, 0.1], [0, 1]], [0.005, 0.1], [1, 0], [0.5], dt=0.1)
+    >>> np.round(r.gain, 12).tolist(), np.round(r.F, 12).tolist()
+    ([[5.0]], [[0.5]])
+    """
+    a = matrix(A, "A")
+    b = matrix(B, "B", vector_as="column")
+    c = matrix(C, "C")
+    re, im = _poles(poles)
+    g, f, h, j, report = _core.reduced_observer_gain(a, b, c, re, im, _dt(dt), _method(method),
+                                                     None if maxiter is None else int(maxiter),
+                                                     None if rtol is None else float(rtol))
+    result = PlacementResult(g, report)
+    result._fields.update({"G": g, "F": f, "H": h, "J": j})
+    return result
+
+
+def faster_poles(poles, factor: float, dt: Optional[float] = None) -> np.ndarray:
+    """Poles ``factor`` times faster, mapped in the right domain (the lesson's rule for observers).
+
+    Continuous time (``dt=None``): ``s -> factor * s``. Discrete time: ``z -> z**factor``, which
+    is the same speed-up of the underlying continuous poles (``z = exp(s dt)``); a negative real
+    discrete pole needs an integer ``factor``.
+
+    Examples
+    --------
+    >>> import luenberger
+    >>> luenberger.faster_poles([-1, -2], 5).real.tolist()
+    [-5.0, -10.0]
+    >>> [round(z, 12) for z in luenberger.faster_poles([0.9], 2, dt=0.001).real.tolist()]
+    [0.81]
+    """
+    re, im = _poles(poles)
+    try:
+        factor = float(factor)
+    except (TypeError, ValueError):
+        raise LuenbergerError(f"factor must be a number, got {factor!r}") from None
+    out_re, out_im = _core.faster_poles(re, im, factor, _dt(dt) is not None)
+    return out_re + 1j * out_im
 
 
 def _optional_vector(x, name):

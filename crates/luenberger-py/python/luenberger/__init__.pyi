@@ -85,6 +85,20 @@ def observer_gain(
     rtol: Optional[float] = ...,
 ) -> PlacementResult: ...
 
+def reduced_observer_gain(
+    A: ArrayLike,
+    B: ArrayLike,
+    C: ArrayLike,
+    poles: ArrayLike,
+    dt: Optional[float] = ...,
+    method: str = ...,
+    *,
+    maxiter: Optional[int] = ...,
+    rtol: Optional[float] = ...,
+) -> PlacementResult: ...
+
+def faster_poles(poles: ArrayLike, factor: float, dt: Optional[float] = ...) -> np.ndarray: ...
+
 class Observer:
     form: str
     def __init__(
