@@ -22,7 +22,7 @@
 
 use crate::error::{Error, Result};
 use crate::linalg;
-use crate::observability::{Domain, LinearModel};
+use crate::observability::{LinearModel, TimeDomain};
 use crate::validate;
 use nalgebra::DMatrix;
 
@@ -46,7 +46,7 @@ use nalgebra::DMatrix;
 /// # Ok::<(), luenberger::Error>(())
 /// ```
 pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
-    solve(a, q, Domain::Continuous)
+    solve(a, q, TimeDomain::Continuous)
 }
 
 /// Solves the discrete Lyapunov (Stein) equation `A X Aᵀ − X + Q = 0`; requires `|λ| < 1`.
@@ -64,7 +64,7 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 /// # Ok::<(), luenberger::Error>(())
 /// ```
 pub fn stein(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
-    solve(a, q, Domain::Discrete)
+    solve(a, q, TimeDomain::Discrete)
 }
 
 /// Controllability Gramian `Wc` of a stable model (continuous: `A Wc + Wc Aᵀ + B Bᵀ = 0`,
@@ -95,7 +95,7 @@ pub fn observability_gramian<M: LinearModel + ?Sized>(model: &M) -> Result<DMatr
     solve(&model.a().transpose(), &(c.transpose() * c), model.domain())
 }
 
-fn solve(a: &DMatrix<f64>, q: &DMatrix<f64>, domain: Domain) -> Result<DMatrix<f64>> {
+fn solve(a: &DMatrix<f64>, q: &DMatrix<f64>, domain: TimeDomain) -> Result<DMatrix<f64>> {
     let n = validate::square("A", a)?;
     validate::finite("A", a)?;
     validate::dims("Q", q, Some(n), Some(n), "same size as A")?;
@@ -105,14 +105,14 @@ fn solve(a: &DMatrix<f64>, q: &DMatrix<f64>, domain: Domain) -> Result<DMatrix<f
     // the same allowance as the observability analysis keeps it out.
     let allowance = f64::EPSILON.sqrt() * a.iter().map(|x| x * x).sum::<f64>().sqrt().max(1.0);
     for lambda in linalg::eigenvalues(a)? {
-        if !domain.is_stable(lambda, allowance) {
+        if !domain.is_stable_with_margin(lambda, allowance) {
             return Err(Error::Unstable { eigenvalue: lambda, requirement: domain.requirement() });
         }
     }
     let qt = u.transpose() * q * &u;
     let y = match domain {
-        Domain::Continuous => quasi_triangular(&t, &qt, false)?,
-        Domain::Discrete => quasi_triangular(&t, &qt, true)?,
+        TimeDomain::Continuous => quasi_triangular(&t, &qt, false)?,
+        TimeDomain::Discrete => quasi_triangular(&t, &qt, true)?,
     };
     let x = &u * y * u.transpose();
     // The exact solution is symmetric when Q is; remove the rounding asymmetry.

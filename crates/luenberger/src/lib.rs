@@ -13,6 +13,7 @@ pub mod closed_loop;
 pub mod deploy;
 pub mod design;
 pub mod discretize;
+pub mod domain;
 pub mod error;
 pub mod expm;
 pub mod gramian;
@@ -32,9 +33,10 @@ pub use closed_loop::{separation, SeparationReport};
 pub use design::{
     Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport, StateFeedbackDesign,
 };
+pub use domain::TimeDomain;
 pub use error::{Error, Result};
 pub use nalgebra::{Complex, DMatrix, DVector};
 pub use observer::{deadbeat_observer, faster_poles, observer_gain};
-pub use pole_placement::{place, PlaceOptions, TimeDomain};
+pub use pole_placement::{place, PlaceOptions};
 pub use state_feedback::state_feedback;
 pub use state_space::{ContinuousStateSpace, DiscreteStateSpace, OperatingPoint};

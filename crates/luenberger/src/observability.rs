@@ -35,42 +35,7 @@ use crate::validate;
 use nalgebra::{Complex, DMatrix, SVD};
 use serde::{Deserialize, Serialize};
 
-/// Continuous or discrete time: decides what "stable" means for a mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Domain {
-    /// Stable means `Re λ < −margin`.
-    Continuous,
-    /// Stable means `|λ| < 1 − margin`.
-    Discrete,
-}
-
-impl Domain {
-    /// Whether `lambda` is stable with the given margin (see the variants).
-    pub fn is_stable(self, lambda: Complex<f64>, margin: f64) -> bool {
-        match self {
-            Domain::Continuous => lambda.re < -margin,
-            Domain::Discrete => lambda.norm() < 1.0 - margin,
-        }
-    }
-
-    /// Signed distance to the stability boundary: `−Re λ` (continuous) or `1 − |λ|` (discrete).
-    /// Positive for stable modes.
-    pub fn stability_distance(self, lambda: Complex<f64>) -> f64 {
-        match self {
-            Domain::Continuous => -lambda.re,
-            Domain::Discrete => 1.0 - lambda.norm(),
-        }
-    }
-
-    /// The stability requirement in words, for messages.
-    pub fn requirement(self) -> &'static str {
-        match self {
-            Domain::Continuous => "Re λ < 0",
-            Domain::Discrete => "|λ| < 1",
-        }
-    }
-}
+pub use crate::domain::TimeDomain;
 
 /// The models the analysis accepts: anything with `(A, B, C)` and a time domain.
 pub trait LinearModel {
@@ -81,7 +46,7 @@ pub trait LinearModel {
     /// Output matrix.
     fn c(&self) -> &DMatrix<f64>;
     /// Time domain.
-    fn domain(&self) -> Domain;
+    fn domain(&self) -> TimeDomain;
 }
 
 impl LinearModel for ContinuousStateSpace {
@@ -94,8 +59,8 @@ impl LinearModel for ContinuousStateSpace {
     fn c(&self) -> &DMatrix<f64> {
         ContinuousStateSpace::c(self)
     }
-    fn domain(&self) -> Domain {
-        Domain::Continuous
+    fn domain(&self) -> TimeDomain {
+        TimeDomain::Continuous
     }
 }
 
@@ -109,8 +74,8 @@ impl LinearModel for DiscreteStateSpace {
     fn c(&self) -> &DMatrix<f64> {
         DiscreteStateSpace::c(self)
     }
-    fn domain(&self) -> Domain {
-        Domain::Discrete
+    fn domain(&self) -> TimeDomain {
+        TimeDomain::Discrete
     }
 }
 
@@ -124,11 +89,11 @@ impl LinearModel for Model {
     fn c(&self) -> &DMatrix<f64> {
         Model::c(self)
     }
-    fn domain(&self) -> Domain {
+    fn domain(&self) -> TimeDomain {
         if self.is_discrete() {
-            Domain::Discrete
+            TimeDomain::Discrete
         } else {
-            Domain::Continuous
+            TimeDomain::Continuous
         }
     }
 }
@@ -306,7 +271,7 @@ pub struct ModeReport {
 pub fn pbh_modes(
     a: &DMatrix<f64>,
     c: &DMatrix<f64>,
-    domain: Domain,
+    domain: TimeDomain,
     tolerance: Option<f64>,
     stability_margin: f64,
 ) -> Result<Vec<ModeReport>> {
@@ -323,7 +288,7 @@ pub fn pbh_modes(
                 sigma_min,
                 tolerance: tol,
                 verdict: if sigma_min > tol { ModeVerdict::Retained } else { ModeVerdict::Lost },
-                stable: domain.is_stable(lambda, stability_margin),
+                stable: domain.is_stable_with_margin(lambda, stability_margin),
                 stability_distance: domain.stability_distance(lambda),
             }
         })
@@ -346,7 +311,7 @@ pub struct PairReport {
     /// Observability or controllability.
     pub property: Property,
     /// Time domain (what "stable" means).
-    pub domain: Domain,
+    pub domain: TimeDomain,
     /// Number of states.
     pub states: usize,
     /// Rank of the Kalman matrix `obsv(A, C)` / `ctrb(A, B)`.
@@ -438,7 +403,7 @@ pub fn controllability<M: LinearModel + ?Sized>(model: &M, opts: &AnalysisOption
 fn analyze_pair(
     a: &DMatrix<f64>,
     c: &DMatrix<f64>,
-    domain: Domain,
+    domain: TimeDomain,
     opts: &AnalysisOptions,
     property: Property,
 ) -> Result<PairReport> {
@@ -481,8 +446,11 @@ fn analyze_pair(
     } else {
         Vec::new()
     };
-    let offending_modes: Vec<_> =
-        hidden_modes.iter().copied().filter(|&l| !domain.is_stable(l, effective_margin)).collect();
+    let offending_modes: Vec<_> = hidden_modes
+        .iter()
+        .copied()
+        .filter(|&l| !domain.is_stable_with_margin(l, effective_margin))
+        .collect();
     let min_mode_sigma = modes.iter().map(|m| m.sigma_min).fold(f64::INFINITY, f64::min);
     let (word, weak) = match property {
         Property::Observability => ("observable", "unobservable"),

@@ -67,7 +67,7 @@ fn lesson_joint_models_are_observable_with_reported_margins() {
     // The discretized model keeps the property.
     let d = discretize(&joint, 1e-3, Method::Zoh).unwrap();
     let rd = observability(&Model::Discrete(d), &AnalysisOptions::default()).unwrap();
-    assert!(rd.holds && rd.domain == Domain::Discrete);
+    assert!(rd.holds && rd.domain == TimeDomain::Discrete);
 }
 
 #[test]

@@ -4,7 +4,7 @@ use luenberger::discretize::{discretize, Method};
 use luenberger::expm::expm;
 use luenberger::gramian::{lyapunov, stein};
 use luenberger::observability::{
-    ctrb, observability, obsv, pbh_modes, staircase_controllability, AnalysisOptions, Domain,
+    ctrb, observability, obsv, pbh_modes, staircase_controllability, AnalysisOptions, TimeDomain,
 };
 use luenberger::{ContinuousStateSpace, DMatrix, DiscreteStateSpace, Error};
 use nalgebra::dmatrix;
@@ -53,7 +53,7 @@ fn mismatched_b_c_d() {
     assert_eq!(shape_of(obsv(&a, &dmatrix![1.0; 2.0]).unwrap_err()), ("C", 2, 1));
     assert_eq!(shape_of(staircase_controllability(&a, &dmatrix![1.0], None).unwrap_err()), ("B", 1, 1));
     assert_eq!(
-        shape_of(pbh_modes(&a, &dmatrix![1.0], Domain::Continuous, None, 0.0).unwrap_err()),
+        shape_of(pbh_modes(&a, &dmatrix![1.0], TimeDomain::Continuous, None, 0.0).unwrap_err()),
         ("C", 1, 1)
     );
     assert_eq!(shape_of(stein(&a, &dmatrix![1.0]).unwrap_err()), ("Q", 1, 1));

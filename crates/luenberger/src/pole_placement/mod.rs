@@ -42,25 +42,7 @@ use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 use std::str::FromStr;
 
-/// Which time domain a pole set or a stability threshold refers to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum TimeDomain {
-    /// Continuous time: stable means `Re λ < 0`.
-    Continuous,
-    /// Discrete time: stable means `|λ| < 1`.
-    Discrete,
-}
-
-impl TimeDomain {
-    /// True when `pole` is strictly stable in this domain.
-    pub fn is_stable(self, pole: Complex<f64>) -> bool {
-        match self {
-            TimeDomain::Continuous => pole.re < 0.0,
-            TimeDomain::Discrete => pole.norm() < 1.0,
-        }
-    }
-}
+pub use crate::domain::TimeDomain;
 
 /// Partial placement (Schur method only, as SLICOT SB01BD): eigenvalues of `A` inside the region
 /// `Re λ < alpha` (continuous) or `|λ| < alpha` (discrete) are left where they are; the poles given
