@@ -94,6 +94,27 @@ fn design_file_with_a_urdf_model_discretizes() {
 }
 
 #[test]
+fn design_goes_from_the_urdf_to_observer_gains_in_one_command() {
+    let file = root().join("examples/panda_urdf.toml");
+    let (code, out, err) = run(&["design", file.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let obs: luenberger::ObserverDesign = serde_json::from_value(v["observer"].clone()).unwrap();
+    assert_eq!((obs.gain.nrows(), obs.gain.ncols()), (14, 7));
+    // The error dynamics Ad − L C have the requested poles z = exp(s Ts), s = −50 … −115 rad/s.
+    let model = obs.model.clone();
+    let err_dyn = model.a() - &obs.gain * model.c();
+    let mut got: Vec<f64> = luenberger::linalg::eigenvalues(&err_dyn).unwrap().iter().map(|z| z.re).collect();
+    got.sort_by(f64::total_cmp);
+    let mut want: Vec<f64> = (0..14).map(|k| (-(50.0 + 5.0 * k as f64) * 1e-3).exp()).collect();
+    want.sort_by(f64::total_cmp);
+    for (g, w) in got.iter().zip(&want) {
+        assert!((g - w).abs() < 1e-9, "{got:?} vs {want:?}");
+    }
+    assert!(obs.report.max_relative_pole_error < 1e-10);
+}
+
+#[test]
 fn design_file_errors_name_the_field_and_line() {
     let dir = std::env::temp_dir().join(format!("luenberger-urdf-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
