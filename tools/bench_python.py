@@ -2,7 +2,8 @@
 
     OPENBLAS_NUM_THREADS=1 python tools/bench_python.py
 
-Prints, per problem size, the median wall time of each call (many repetitions, timeit), the
+Prints, per problem size, the wall time of each call (the minimum over 7 timeit rounds of the mean
+per call: what reproduces on a shared, loaded machine), the
 ratio to ours, and the placement quality (largest relative pole error and kappa_2(X) of the
 closed-loop eigenvectors) so speed is never bought with accuracy. Needs numpy, scipy, control
 and an installed luenberger (pip install ./crates/luenberger-py).
@@ -33,9 +34,9 @@ def case(n, m, seed):
     return A, B, poles
 
 
-def median_time(fn, budget=0.5):
-    number = max(1, int(budget / max(timeit.timeit(fn, number=1), 1e-7) / 5))
-    return float(np.median(timeit.repeat(fn, number=number, repeat=5)) / number)
+def best_time(fn, budget=0.5):
+    number = max(1, int(budget / max(timeit.timeit(fn, number=1), 1e-7) / 7))
+    return float(min(timeit.repeat(fn, number=number, repeat=7)) / number)
 
 
 def quality(A, B, K, poles):
@@ -47,16 +48,16 @@ def quality(A, B, K, poles):
 def main():
     print(f"numpy {np.__version__}, scipy {scipy.__version__}, control {control.__version__}, "
           f"luenberger {luenberger.__version__}, OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
-    print("\nplace (state feedback, n states, m inputs); times are medians per call")
+    print("\nplace (state feedback, n states, m inputs); times are minima over rounds of the mean per call")
     print(f"{'n':>3} {'m':>3} | {'ours':>10} {'scipy YT':>10} {'ratio':>7} {'KNV0':>10} {'ratio':>7} "
           f"{'ctrl.place':>10} {'ratio':>7} | {'err ours':>9} {'err YT':>9} {'k ours':>8} {'k YT':>8}")
     for n, m in [(4, 2), (6, 3), (8, 4), (14, 7)]:
         A, B, p = case(n, m, 7 + n)
-        t_ours = median_time(lambda: luenberger.place(A, B, p))
-        t_yt = median_time(lambda: signal.place_poles(A, B, p, method="YT"))
-        t_knv = median_time(lambda: signal.place_poles(A, B, p.real if np.all(p.imag == 0) else p, method="KNV0")) \
+        t_ours = best_time(lambda: luenberger.place(A, B, p))
+        t_yt = best_time(lambda: signal.place_poles(A, B, p, method="YT"))
+        t_knv = best_time(lambda: signal.place_poles(A, B, p.real if np.all(p.imag == 0) else p, method="KNV0")) \
             if np.all(p.imag == 0) else float("nan")
-        t_ctrl = median_time(lambda: control.place(A, B, p))
+        t_ctrl = best_time(lambda: control.place(A, B, p))
         e_ours, k_ours = quality(A, B, luenberger.place(A, B, p).gain, p)
         e_yt, k_yt = quality(A, B, signal.place_poles(A, B, p).gain_matrix, p)
         print(f"{n:>3} {m:>3} | {t_ours*1e6:>8.1f}us {t_yt*1e6:>8.1f}us {t_yt/t_ours:>6.0f}x "
@@ -72,8 +73,8 @@ def main():
         B = rng.standard_normal((n, max(1, n // 2)))
         C = np.eye(n)
         D = np.zeros((n, B.shape[1]))
-        t_ours = median_time(lambda: luenberger.c2d(A, B, C, D, ts=0.01))
-        t_sp = median_time(lambda: signal.cont2discrete((A, B, C, D), 0.01, method="zoh"))
+        t_ours = best_time(lambda: luenberger.c2d(A, B, C, D, ts=0.01))
+        t_sp = best_time(lambda: signal.cont2discrete((A, B, C, D), 0.01, method="zoh"))
         ours = luenberger.c2d(A, B, C, D, ts=0.01)
         theirs = signal.cont2discrete((A, B, C, D), 0.01, method="zoh")
         diff = max(np.max(np.abs(o - t)) for o, t in zip(ours[:2], theirs[:2]))
