@@ -129,6 +129,32 @@ fn separation_holds_continuous_and_both_discrete_forms() {
 }
 
 #[test]
+fn separation_of_deadbeat_designs_allows_for_the_jordan_blocks_and_says_so() {
+    // Discrete double integrator (Ts = 0.1): deadbeat controller and deadbeat observer, so the
+    // loop has the eigenvalue 0 four times, in Jordan blocks; computed eigenvalues of such a
+    // matrix scatter by about (eps‖M‖)^(1/4), far beyond a 1e-9 tolerance.
+    let o = PlaceOptions::default();
+    let ad = DMatrix::from_row_slice(2, 2, &[1.0, 0.1, 0.0, 1.0]);
+    let bd = DMatrix::from_row_slice(2, 1, &[0.005, 0.1]);
+    let cm = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
+    let sys = Model::Discrete(DiscreteStateSpace::new(ad, bd, cm, None, 0.1).unwrap());
+    let k = state_feedback(&sys, &[c(0.0, 0.0), c(0.0, 0.0)], &o).unwrap();
+    let l = luenberger::deadbeat_observer(&sys, ObserverForm::Predictor, &o).unwrap();
+    let r = separation(&k, &l, 1e-9).unwrap();
+    assert!(r.holds, "{r:?}");
+    assert_eq!(r.multiplicity, vec![4; 4]);
+    assert!(r.allowed.iter().all(|&a| a > 1e-9 && a < 1e-2), "{:?}", r.allowed);
+    assert!(r.structure_residual < 1e-15, "{}", r.structure_residual);
+    // The same designs with simple poles keep the tight tolerance.
+    let k = state_feedback(&sys, &[c(0.5, 0.0), c(0.6, 0.0)], &o).unwrap();
+    let l = observer_gain(&sys, &[c(0.2, 0.0), c(0.3, 0.0)], ObserverForm::Current, &o).unwrap();
+    let r = separation(&k, &l, 1e-9).unwrap();
+    assert!(r.holds, "{r:?}");
+    assert_eq!(r.multiplicity, vec![1; 4]);
+    assert_eq!(r.allowed, vec![1e-9; 4]);
+}
+
+#[test]
 fn loop_matrix_matches_a_direct_simulation_of_the_observer_equations() {
     // One step of plant + observer + u = −K x̂, written from the form equations (DESIGN.md),
     // with a nonzero D that must cancel in the innovation.

@@ -374,11 +374,32 @@ fn print_human(out: &DesignOutput) {
     }
     if let Some(s) = &out.separation {
         println!(
-            "\nseparation: spectrum of the (x, x̂) loop vs eig(A - B K) ∪ eig(error dynamics): largest relative mismatch {:.3e} (tolerance {:.1e}) -> {}",
-            s.max_relative_mismatch,
+            "\nseparation check of the (x, x̂) loop (tolerance {:.1e}): {}",
             s.tolerance,
-            if s.holds { "holds" } else { "DOES NOT HOLD" }
+            verdict(s.holds)
         );
+        println!(
+            "  structure: in (x, e) block triangular with blocks A - B K and the error dynamics, residual {:.3e}",
+            s.structure_residual
+        );
+        println!(
+            "  spectrum vs eig(A - B K) ∪ eig(error dynamics): largest relative mismatch {:.3e}",
+            s.max_relative_mismatch
+        );
+        if let Some(k) = s.multiplicity.iter().copied().max().filter(|&k| k > 1) {
+            let loosest = s.allowed.iter().copied().fold(0.0, f64::max);
+            println!(
+                "  repeated poles (multiplicity up to {k}): their computed eigenvalues move by about (eps |M|)^(1/k), allowance up to {loosest:.1e}"
+            );
+        }
+    }
+}
+
+fn verdict(holds: bool) -> &'static str {
+    if holds {
+        "holds"
+    } else {
+        "DOES NOT HOLD"
     }
 }
 
