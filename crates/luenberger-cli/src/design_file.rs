@@ -477,7 +477,8 @@ impl DesignFile {
                 let Some((ts, method)) = settings else { return Ok(None) };
                 discretize(&c, ts, method).map(Some).map_err(|e| {
                     let key = match e {
-                        luenberger::Error::SampleTime(_) => "ts",
+                        // An exponential that overflows comes from ‖A‖·ts: the sample time is what to change.
+                        luenberger::Error::SampleTime(_) | luenberger::Error::Overflow { .. } => "ts",
                         luenberger::Error::InvalidArgument { .. } => "prewarp",
                         _ => "method",
                     };

@@ -117,6 +117,14 @@ fn bad_sample_times() {
             "sample time",
         );
     }
+    // Finite but so long that exp(A ts) overflows: the sample time is the field to change.
+    check(
+        "ts_overflow.toml",
+        "[model]\nkind = \"joints\"\nd = [1.0]\nb = [5.0]\n[discretize]\nts = 1e300\n",
+        Some(6),
+        "discretize.ts",
+        "overflow",
+    );
     check(
         "dts.toml",
         &format!("{HEAD}A = [[1.0]]\nB = [[1.0]]\nC = [[1.0]]\ndomain = \"discrete\"\nts = -1.0\n"),
