@@ -18,6 +18,9 @@ def test_error_type_is_a_value_error():
     "call, fragment",
     [
         (lambda: luenberger.place(A4, B4, [-1, -2, -3]), "3 poles given for a system with 4 states"),
+        (lambda: luenberger.place(A4, B4, None), "poles are missing"),
+        (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4], maxiter=-1), "maxiter must be a positive integer"),
+        (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4], maxiter=2.5), "maxiter must be a positive integer"),
         (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4, -5]), "5 poles"),
         (lambda: luenberger.place(A4, B4, [-2 + 1j, -2 - 1j, -2 + 3j, -2]), "no conjugate"),
         (lambda: luenberger.place(A4, B4, [-1, -2, np.nan, -4]), "not finite"),

@@ -153,6 +153,14 @@ def controllability(A, B, dt=None, *, rank_tol=None, pbh_tol=None, staircase_tol
                                      pbh_tol, staircase_tol, float(margin)))
 
 
+def _maxiter(maxiter) -> Optional[int]:
+    if maxiter is None:
+        return None
+    if isinstance(maxiter, bool) or not isinstance(maxiter, (int, np.integer)) or maxiter < 1:
+        raise LuenbergerError(f"maxiter must be a positive integer, got {maxiter!r}")
+    return int(maxiter)
+
+
 def _method(method) -> str:
     if not isinstance(method, str):
         raise LuenbergerError(f"method must be a string, got {method!r}")
@@ -205,7 +213,7 @@ def place(A, B, poles, method: str = "auto", *, maxiter: Optional[int] = None, r
     a = matrix(A, "A")
     b = matrix(B, "B", vector_as="column")
     re, im = _poles(poles)
-    k, report = _core.place(a, b, re, im, _method(method), None if maxiter is None else int(maxiter),
+    k, report = _core.place(a, b, re, im, _method(method), _maxiter(maxiter),
                             None if rtol is None else float(rtol), None if alpha is None else float(alpha),
                             bool(dtime))
     return PlacementResult(k, report)
@@ -251,7 +259,7 @@ def observer_gain(A, C, poles, form: str = "predictor", dt: Optional[float] = No
     if not isinstance(form, str):
         raise LuenbergerError(f"form must be 'predictor' or 'current', got {form!r}")
     gain, report = _core.observer_gain(a, c, re, im, form, _dt(dt), _method(method),
-                                       None if maxiter is None else int(maxiter),
+                                       _maxiter(maxiter),
                                        None if rtol is None else float(rtol))
     return PlacementResult(gain, report)
 
@@ -295,7 +303,7 @@ def reduced_observer_gain(A, B, C, poles, dt: Optional[float] = None, method: st
     c = matrix(C, "C")
     re, im = _poles(poles)
     g, f, h, j, report = _core.reduced_observer_gain(a, b, c, re, im, _dt(dt), _method(method),
-                                                     None if maxiter is None else int(maxiter),
+                                                     _maxiter(maxiter),
                                                      None if rtol is None else float(rtol))
     result = PlacementResult(g, report)
     result._fields.update({"G": g, "F": f, "H": h, "J": j})

@@ -57,6 +57,8 @@ def vector(x, name: str) -> np.ndarray:
 
 def poles(p, name: str = "poles"):
     """Poles as (real parts, imaginary parts), 1-D; a 1xN row or Nx1 column is accepted."""
+    if p is None:
+        raise LuenbergerError(f"{name} are missing")
     try:
         arr = np.asarray(p, dtype=np.complex128)
     except (TypeError, ValueError) as e:
