@@ -32,7 +32,7 @@
 
 use crate::error::{Error, Result};
 use crate::validate;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut};
 use serde::{Deserialize, Serialize};
 
 /// What the exponential did: Padé degree, number of squarings and the 1-norm of the input.
@@ -125,7 +125,7 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 pub fn expm_with_info(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     validate::square("A", a)?;
     validate::finite("A", a)?;
-    expm_core(a)
+    expm_core(a, Kernel::Auto)
 }
 
 /// Top n rows `[Φ, Γ]` of `e^M` for `M = [[A₁₁, A₁₂], [0, 0]]` given by its top rows
@@ -146,14 +146,27 @@ pub(crate) fn expm_block_top(t: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo
         });
     }
     validate::finite("[A11, A12]", t)?;
-    expm_core(t)
+    expm_core(t, Kernel::Auto)
+}
+
+/// Which product kernel the core uses: [`Kernel::Auto`] takes the fixed-size register kernels of
+/// [`small`] for n ≤ [`small::MAX`] and nalgebra's `gemm` (matrixmultiply) above; `General`
+/// always takes `gemm` (the tests check that both give the same result to round-off).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kernel {
+    Auto,
+    #[cfg_attr(not(test), allow(dead_code))]
+    General,
 }
 
 /// The algorithm on top rows `a` (n × N); the input is finite and non-empty.
-fn expm_core(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
+///
+/// All intermediate matrices live in one preallocated workspace of column-major n × N slices
+/// (A², A⁴, A⁶, A⁸, |A|ᵀ and two scratch blocks) plus the output; nothing is allocated after that.
+fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo)> {
     let (n, big) = a.shape();
     // Column sums of the top rows are those of the full matrix (its bottom rows are zero).
-    let one_norm = norm1(a);
+    let one_norm = norm1(a.as_slice(), n);
     let info = |m, s| ExpmInfo { pade_degree: m, squarings: s, one_norm };
     if big == 1 {
         let e = DMatrix::from_element(1, 1, a[(0, 0)].exp());
@@ -172,11 +185,20 @@ fn expm_core(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
         return Err(Error::Overflow { what: "matrix exponential (the 1-norm of A overflows)" });
     }
 
-    let ident = DMatrix::<f64>::identity(n, big);
-    let a2 = mul(a, a);
-    let a4 = mul(&a2, &a2);
-    let n2 = norm1(&a2);
-    let n4 = norm1(&a4);
+    let nc = n * big;
+    let a = a.as_slice();
+    let mul =
+        |x: &[f64], y: &[f64], yc: f64, alpha: f64, out: &mut [f64]| mul_top(kernel, n, x, y, yc, alpha, out);
+    let mut work = vec![0.0; 7 * nc + 6 * big];
+    let (mats, vecs) = work.split_at_mut(7 * nc);
+    let [a2, a4, a6, a8, t1, t2, abs_t] = split_chunks(mats, nc);
+    let [v1, v2, v3, v4, v5, v6] = split_chunks(vecs, big);
+    let mut out = vec![0.0; nc];
+
+    mul(a, a, 0.0, 1.0, a2);
+    mul(a2, a2, 0.0, 1.0, a4);
+    let n2 = norm1(a2, n);
+    let n4 = norm1(a4, n);
     let overflow = || Error::Overflow { what: "matrix exponential (the powers of A overflow)" };
     if !(n2.is_finite() && n4.is_finite()) {
         // ‖A‖ beyond ~1e77: e^A cannot be represented either (or A is nilpotent-like with
@@ -187,17 +209,20 @@ fn expm_core(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     // ‖A⁶‖ ≤ ‖A⁴‖‖A²‖: an upper bound keeps the choice safe without forming A⁶ yet.
     let d6_bound = (n4 * n2).powf(1.0 / 6.0);
     let eta1 = d4.max(d6_bound);
-    let abs_powers = AbsPowerNorms::new(a);
-    if eta1 <= THETA3 && ell(&abs_powers, one_norm, 3, 0) == 0 {
-        let (u, v) = pade_low(a, &[&ident, &a2], &B3);
-        return solve_and_square(u, v, 0).map(|e| (e, info(3, 0)));
+    let mut abs_powers = AbsPowerNorms::new(a, n, abs_t, v1, v2);
+    let finish = |out: Vec<f64>, t1: &mut [f64], t2: &mut [f64], m: usize, s: u32| {
+        solve_and_square(kernel, n, out, t1, t2, s).map(|e| (e, info(m, s)))
+    };
+    if eta1 <= THETA3 && ell(&mut abs_powers, one_norm, 3, 0) == 0 {
+        pade_low(kernel, n, a, &[&*a2], &B3, t1, t2, &mut out);
+        return finish(out, t1, t2, 3, 0);
     }
-    if eta1 <= THETA5 && ell(&abs_powers, one_norm, 5, 0) == 0 {
-        let (u, v) = pade_low(a, &[&ident, &a2, &a4], &B5);
-        return solve_and_square(u, v, 0).map(|e| (e, info(5, 0)));
+    if eta1 <= THETA5 && ell(&mut abs_powers, one_norm, 5, 0) == 0 {
+        pade_low(kernel, n, a, &[&*a2, &*a4], &B5, t1, t2, &mut out);
+        return finish(out, t1, t2, 5, 0);
     }
-    let a6 = mul(&a4, &a2);
-    let n6 = norm1(&a6);
+    mul(a4, a2, 0.0, 1.0, a6);
+    let n6 = norm1(a6, n);
     if !n6.is_finite() {
         return Err(overflow());
     }
@@ -208,19 +233,24 @@ fn expm_core(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     let n8_bound = (n4 * n4).min(n6 * n2);
     let n10_bound = (n6 * n4).min(n4 * n4 * n2);
     let bounds_decide = d6.max(n8_bound.powf(0.125)) <= THETA7;
-    let n8 = if bounds_decide { n8_bound } else { norm1_estimate(&[&a4, &a4]).min(n8_bound) };
-    let n10 = if bounds_decide { n10_bound } else { norm1_estimate(&[&a6, &a4]).min(n10_bound) };
+    let mut scratch = [v3, v4, v5, v6];
+    let (n8, n10) = if bounds_decide {
+        (n8_bound, n10_bound)
+    } else {
+        let n8 = norm1_estimate(n, &[&*a4, &*a4], &mut scratch).min(n8_bound);
+        (n8, norm1_estimate(n, &[&*a6, &*a4], &mut scratch).min(n10_bound))
+    };
     let d8 = n8.powf(0.125);
     let d10 = n10.powf(0.1);
     let eta3 = d6.max(d8);
-    if eta3 <= THETA7 && ell(&abs_powers, one_norm, 7, 0) == 0 {
-        let (u, v) = pade_low(a, &[&ident, &a2, &a4, &a6], &B7);
-        return solve_and_square(u, v, 0).map(|e| (e, info(7, 0)));
+    if eta3 <= THETA7 && ell(&mut abs_powers, one_norm, 7, 0) == 0 {
+        pade_low(kernel, n, a, &[&*a2, &*a4, &*a6], &B7, t1, t2, &mut out);
+        return finish(out, t1, t2, 7, 0);
     }
-    if eta3 <= THETA9 && ell(&abs_powers, one_norm, 9, 0) == 0 {
-        let a8 = mul(&a4, &a4);
-        let (u, v) = pade_low(a, &[&ident, &a2, &a4, &a6, &a8], &B9);
-        return solve_and_square(u, v, 0).map(|e| (e, info(9, 0)));
+    if eta3 <= THETA9 && ell(&mut abs_powers, one_norm, 9, 0) == 0 {
+        mul(a4, a4, 0.0, 1.0, a8);
+        pade_low(kernel, n, a, &[&*a2, &*a4, &*a6, &*a8], &B9, t1, t2, &mut out);
+        return finish(out, t1, t2, 9, 0);
     }
     let eta5 = eta3.min(d8.max(d10));
     if !eta5.is_finite() {
@@ -230,34 +260,43 @@ fn expm_core(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, ExpmInfo)> {
     let s0 = if eta5 > THETA13 { (eta5 / THETA13).log2().ceil() } else { 0.0 };
     // eta5 is finite, so s0 ≤ 1024 and the cast is exact; MAX_SQUARINGS bounds the loop anyway.
     let s0 = (s0 as u32).min(MAX_SQUARINGS);
-    let s = s0.saturating_add(ell(&abs_powers, one_norm, 13, s0)).min(MAX_SQUARINGS);
-    let (u, v) = pade13_scaled(a, &a2, &a4, &a6, s);
-    solve_and_square(u, v, s).map(|e| (e, info(13, s)))
+    let s = s0.saturating_add(ell(&mut abs_powers, one_norm, 13, s0)).min(MAX_SQUARINGS);
+    pade13_scaled(kernel, n, a, [&*a2, &*a4, &*a6], s, t1, t2, &mut out);
+    finish(out, t1, t2, 13, s)
 }
 
-/// Top rows of the product of two block matrices with zero bottom rows: only the leading n
-/// columns of `x` meet non-zero rows of `y`.
-fn mul(x: &DMatrix<f64>, y: &DMatrix<f64>) -> DMatrix<f64> {
-    let n = x.nrows();
-    let mut out = DMatrix::<f64>::zeros(n, y.ncols());
-    out.gemm(1.0, &x.columns(0, n), y, 0.0);
-    out
+/// Splits `buf` into `K` consecutive chunks of `len` entries (empty slices if it is too short,
+/// which the callers rule out by construction).
+fn split_chunks<const K: usize>(buf: &mut [f64], len: usize) -> [&mut [f64]; K] {
+    let mut chunks = buf.chunks_exact_mut(len.max(1));
+    std::array::from_fn(|_| chunks.next().unwrap_or_default())
 }
 
-/// `out ← alpha · top(X Y)` where `X` has zero bottom rows and `Y` has bottom rows `[0, yc I]`:
-/// `top(X Y) = X₁₁ [Y₁₁, Y₁₂] + yc [0, X₁₂]`.
-fn mul_into(out: &mut DMatrix<f64>, alpha: f64, x: &DMatrix<f64>, y: &DMatrix<f64>, yc: f64) {
-    let n = x.nrows();
-    let extra = x.ncols() - n;
-    out.gemm(alpha, &x.columns(0, n), y, 0.0);
-    if extra > 0 {
-        out.columns_mut(n, extra).zip_apply(&x.columns(n, extra), |o, xi| *o += alpha * yc * xi);
+/// `out ← alpha · top(X Y)` for top rows `x`, `y` (n × N, column-major) of block matrices where
+/// `X` has zero bottom rows and `Y` has bottom rows `[0, yc I]`:
+/// `top(X Y) = X₁₁ [Y₁₁, Y₁₂] + yc [0, X₁₂]` (only the leading n columns of `x` meet non-zero
+/// rows of `Y`).
+fn mul_top(kernel: Kernel, n: usize, x: &[f64], y: &[f64], yc: f64, alpha: f64, out: &mut [f64]) {
+    let nn = n * n;
+    if kernel == Kernel::Auto && n <= small::MAX {
+        small::mul(n, &x[..nn], y, alpha, out);
+    } else {
+        let big = y.len() / n;
+        let mut o = DMatrixViewMut::from_slice(out, n, big);
+        o.gemm(alpha, &DMatrixView::from_slice(&x[..nn], n, n), &DMatrixView::from_slice(y, n, big), 0.0);
+    }
+    if yc != 0.0 {
+        let f = alpha * yc;
+        for (o, xi) in out[nn..].iter_mut().zip(&x[nn..]) {
+            *o += f * xi;
+        }
     }
 }
 
-/// 1-norm (largest absolute column sum); NaN if any entry is NaN (`f64::max` would hide it).
-fn norm1(m: &DMatrix<f64>) -> f64 {
-    m.column_iter().map(|c| c.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, |acc, x| {
+/// 1-norm (largest absolute column sum) of a column-major matrix with `n` rows; NaN if any entry
+/// is NaN (`f64::max` would hide it).
+fn norm1(m: &[f64], n: usize) -> f64 {
+    m.chunks_exact(n.max(1)).map(|c| c.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, |acc, x| {
         if x.is_nan() || x > acc {
             x
         } else {
@@ -266,85 +305,152 @@ fn norm1(m: &DMatrix<f64>) -> f64 {
     })
 }
 
+/// `y ← F x` for top rows `f` (n × N) of an N × N matrix with zero bottom rows: the first n
+/// entries of `y` (length N) get the product, the rest are zero.
+fn top_mul_vec(n: usize, f: &[f64], x: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    for (col, &xj) in f.chunks_exact(n).zip(x) {
+        for (yi, fij) in y[..n].iter_mut().zip(col) {
+            *yi += fij * xj;
+        }
+    }
+}
+
+/// `y ← Fᵀ x` for the same `f`: only the first n entries of `x` meet non-zero rows.
+fn top_tr_mul_vec(n: usize, f: &[f64], x: &[f64], y: &mut [f64]) {
+    for (yj, col) in y.iter_mut().zip(f.chunks_exact(n)) {
+        *yj = col.iter().zip(&x[..n]).map(|(a, b)| a * b).sum();
+    }
+}
+
 /// Estimate of `‖M₁ M₂ ⋯‖₁` without forming the product: Hager's method as refined by Higham
 /// (LAPACK `dlacon`), at most 5 iterations of one product with the matrix and one with its
-/// transpose. The result is a lower bound that is exact in most cases.
+/// transpose. The result is a lower bound that is exact in most cases. The factors are top rows
+/// (n × N) of N × N matrices with zero bottom rows; `scratch` holds four vectors of length N.
 ///
 /// # References
 /// N. J. Higham, "FORTRAN codes for estimating the one-norm of a real or complex matrix", ACM TOMS
 /// 14(4), 1988.
-fn norm1_estimate(factors: &[&DMatrix<f64>]) -> f64 {
-    use nalgebra::DVector;
-    let n = factors.first().map_or(0, |f| f.ncols());
-    if n == 0 {
+fn norm1_estimate(n: usize, factors: &[&[f64]], scratch: &mut [&mut [f64]; 4]) -> f64 {
+    let [x, y, z, t] = scratch;
+    let big = x.len();
+    if big == 0 || factors.is_empty() {
         return 0.0;
     }
-    // The factors are top rows (r × n) of n × n matrices with zero bottom rows.
-    let pad = |top: DVector<f64>| {
-        let mut v = DVector::<f64>::zeros(n);
-        v.rows_mut(0, top.len()).copy_from(&top);
-        v
+    // y ← M x and z ← Mᵀ x, through t.
+    let apply = |x: &[f64], y: &mut [f64], t: &mut [f64]| {
+        y.copy_from_slice(x);
+        for f in factors.iter().rev() {
+            top_mul_vec(n, f, y, t);
+            y.copy_from_slice(t);
+        }
     };
-    let apply = |x: &DVector<f64>| factors.iter().rev().fold(x.clone(), |v, f| pad(*f * v));
-    let apply_t = |x: &DVector<f64>| factors.iter().fold(x.clone(), |v, f| f.tr_mul(&v.rows(0, f.nrows())));
-    let mut x = DVector::<f64>::from_element(n, 1.0 / n as f64);
+    let apply_t = |x: &[f64], z: &mut [f64], t: &mut [f64]| {
+        z.copy_from_slice(x);
+        for f in factors.iter() {
+            top_tr_mul_vec(n, f, z, t);
+            z.copy_from_slice(t);
+        }
+    };
+    x.fill(1.0 / big as f64);
     let mut est = 0.0f64;
     let mut last_j = usize::MAX;
     for _ in 0..5 {
-        let y = apply(&x);
+        apply(x, y, t);
         let y_norm = y.iter().map(|v| v.abs()).sum::<f64>();
         if y_norm <= est {
             break;
         }
         est = y_norm;
-        let xi = y.map(|v| if v >= 0.0 { 1.0 } else { -1.0 });
-        let z = apply_t(&xi);
-        let j = z.iamax();
-        if z[j].abs() <= z.dot(&x) || j == last_j {
+        for v in y.iter_mut() {
+            *v = if *v >= 0.0 { 1.0 } else { -1.0 };
+        }
+        apply_t(y, z, t);
+        let mut j = 0;
+        for (i, v) in z.iter().enumerate() {
+            if v.abs() > z[j].abs() {
+                j = i;
+            }
+        }
+        let zx: f64 = z.iter().zip(x.iter()).map(|(a, b)| a * b).sum();
+        if z[j].abs() <= zx || j == last_j {
             break;
         }
         last_j = j;
-        x = DVector::zeros(n);
+        x.fill(0.0);
         x[j] = 1.0;
     }
     // Higham's extra test vector with alternating signs guards against the bad cases of Hager.
-    let alt = DVector::<f64>::from_fn(n, |i, _| {
+    for (i, v) in x.iter_mut().enumerate() {
         let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
-        sign * (1.0 + i as f64 / (n as f64 - 1.0).max(1.0))
-    });
-    let alt_est = 2.0 * apply(&alt).iter().map(|v| v.abs()).sum::<f64>() / (3.0 * n as f64);
+        *v = sign * (1.0 + i as f64 / (big as f64 - 1.0).max(1.0));
+    }
+    apply(x, y, t);
+    let alt_est = 2.0 * y.iter().map(|v| v.abs()).sum::<f64>() / (3.0 * big as f64);
     est.max(alt_est)
 }
 
-/// `‖ |A|^p ‖₁` for the few `p` that the `ℓ` correction needs, by `v ← v |A|` products (the 1-norm of
-/// a non-negative matrix is `max(1ᵀ M)`), so it costs `O(p n²)` instead of matrix products.
+/// `‖ |A|^p ‖₁` for the few `p` that the `ℓ` correction needs, by `v ← v |A|` products (the 1-norm
+/// of a non-negative matrix is `max(1ᵀ M)`), so it costs `O(p n²)` instead of matrix products.
+/// The row vectors `1ᵀ |A|^k` are computed once, in order, and the norms of all powers so far are
+/// kept, so asking for `p = 7, 11, 15, …` in turn costs no more than asking for the largest.
 struct AbsPowerNorms<'a> {
-    a: &'a DMatrix<f64>,
-    abs_t: std::cell::OnceCell<DMatrix<f64>>,
+    a: &'a [f64],
+    n: usize,
+    /// `|A|ᵀ` (N × n), filled on first use: `vᵀ |A|` is then a sum of its columns (vectorizable).
+    abs_t: &'a mut [f64],
+    v: &'a mut [f64],
+    w: &'a mut [f64],
+    done: usize,
+    norms: [f64; ABS_POWERS_KEPT],
 }
 
+/// `p = 2m + 1 ≤ 27` for the degrees used.
+const ABS_POWERS_KEPT: usize = 28;
+
 impl<'a> AbsPowerNorms<'a> {
-    fn new(a: &'a DMatrix<f64>) -> Self {
-        AbsPowerNorms { a, abs_t: std::cell::OnceCell::new() }
+    fn new(a: &'a [f64], n: usize, abs_t: &'a mut [f64], v: &'a mut [f64], w: &'a mut [f64]) -> Self {
+        v.fill(1.0);
+        AbsPowerNorms { a, n, abs_t, v, w, done: 0, norms: [f64::NAN; ABS_POWERS_KEPT] }
     }
 
-    fn norm_of_power(&self, p: usize) -> f64 {
-        // |A| has zero bottom rows, so vᵀ|A| only reads the first r entries of v.
-        let abs_t = self.abs_t.get_or_init(|| self.a.map(f64::abs).transpose());
-        let (n, r) = abs_t.shape();
-        let mut v = nalgebra::DVector::<f64>::from_element(n, 1.0);
-        let mut w = nalgebra::DVector::<f64>::zeros(n);
-        for _ in 0..p {
-            w.gemv(1.0, abs_t, &v.rows(0, r), 0.0);
-            std::mem::swap(&mut v, &mut w);
+    fn norm_of_power(&mut self, p: usize) -> f64 {
+        if p < self.done {
+            return self.norms.get(p).copied().unwrap_or(f64::NAN);
         }
-        v.max()
+        let (n, big) = (self.n, self.v.len());
+        if self.done == 0 && p > 0 {
+            for (j, col) in self.a.chunks_exact(n).enumerate() {
+                for (i, x) in col.iter().enumerate() {
+                    self.abs_t[i * big + j] = x.abs();
+                }
+            }
+        }
+        while self.done < p {
+            // vᵀ|A| = Σ_i v_i |A|_{i,:}; |A| has zero bottom rows, so only v's first n entries count.
+            self.w.fill(0.0);
+            for (row, &vi) in self.abs_t.chunks_exact(big).zip(&self.v[..n]) {
+                for (wj, x) in self.w.iter_mut().zip(row) {
+                    *wj += x * vi;
+                }
+            }
+            std::mem::swap(&mut self.v, &mut self.w);
+            self.done += 1;
+            if self.done < ABS_POWERS_KEPT {
+                self.norms[self.done] = max_entry(self.v);
+            }
+        }
+        max_entry(self.v)
     }
+}
+
+fn max_entry(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// Al-Mohy & Higham's `ℓ`: extra squarings so that the dominant term `c_{2m+1} A^{2m+1}` of the
 /// backward error of the (already `2^-s`-scaled) approximant stays below `u = 2^-53` relative.
-fn ell(abs_powers: &AbsPowerNorms, one_norm: f64, m: usize, s: u32) -> u32 {
+fn ell(abs_powers: &mut AbsPowerNorms, one_norm: f64, m: usize, s: u32) -> u32 {
     let p = 2 * m + 1;
     // |c_{2m+1}| = (m!)² / ((2m)! (2m+1)!), as a product to stay in range.
     let mut c = 1.0f64;
@@ -375,90 +481,117 @@ fn ell(abs_powers: &AbsPowerNorms, one_norm: f64, m: usize, s: u32) -> u32 {
     }
 }
 
-/// U and V (top rows) of the Padé approximant of degree 3, 5, 7 or 9 from the even powers
-/// `[I, A², A⁴, …]`. The bottom rows are `[0, 0]` for U and `[0, b₀ I]` for V.
-fn pade_low(a: &DMatrix<f64>, even: &[&DMatrix<f64>], b: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
-    let (n, big) = a.shape();
-    let mut odd = DMatrix::<f64>::zeros(n, big);
-    let mut v = DMatrix::<f64>::zeros(n, big);
-    for (k, p) in even.iter().enumerate() {
-        axpy(&mut odd, b[2 * k + 1], p, 1.0);
-        axpy(&mut v, b[2 * k], p, 1.0);
+/// U (into `u`) and V (into `v`) top rows of the Padé approximant of degree 3, 5, 7 or 9 from the
+/// even powers `[A², A⁴, …]` (the identity is added on the diagonal); `odd` is scratch. The
+/// bottom rows are `[0, 0]` for U and `[0, b₀ I]` for V.
+#[expect(clippy::too_many_arguments, reason = "workspace slices passed apart to borrow them apart")]
+fn pade_low(
+    kernel: Kernel,
+    n: usize,
+    a: &[f64],
+    even: &[&[f64]],
+    b: &[f64],
+    odd: &mut [f64],
+    v: &mut [f64],
+    u: &mut [f64],
+) {
+    odd.fill(0.0);
+    v.fill(0.0);
+    for i in 0..n {
+        odd[i * n + i] = b[1];
+        v[i * n + i] = b[0];
     }
-    let mut u = DMatrix::<f64>::zeros(n, big);
-    mul_into(&mut u, 1.0, a, &odd, b[1]);
-    (u, v)
+    for (k, p) in even.iter().enumerate() {
+        axpy(odd, b[2 * k + 3], p, 1.0);
+        axpy(v, b[2 * k + 2], p, 1.0);
+    }
+    mul_top(kernel, n, a, odd, b[1], 1.0, u);
 }
 
-/// U and V (top rows; bottom rows as in [`pade_low`]) of the degree-13 approximant of `2^-s A`,
-/// with Higham's evaluation in 6 products.
+/// U (into `u`) and V (into `v`) top rows (bottom rows as in [`pade_low`]) of the degree-13
+/// approximant of `2^-s A`, with Higham's evaluation in 6 products; `w` is scratch.
+#[expect(clippy::too_many_arguments, reason = "workspace slices passed apart to borrow them apart")]
 fn pade13_scaled(
-    a: &DMatrix<f64>,
-    a2: &DMatrix<f64>,
-    a4: &DMatrix<f64>,
-    a6: &DMatrix<f64>,
+    kernel: Kernel,
+    n: usize,
+    a: &[f64],
+    [a2, a4, a6]: [&[f64]; 3],
     s: u32,
-) -> (DMatrix<f64>, DMatrix<f64>) {
-    let (n, big) = a.shape();
+    w: &mut [f64],
+    v: &mut [f64],
+    u: &mut [f64],
+) {
     let b = &B13;
     let f = 2f64.powi(-(s as i32));
     let (f2, f4, f6) = (f * f, f.powi(4), f.powi(6));
-    let mut w1 = DMatrix::<f64>::zeros(n, big);
-    axpy(&mut w1, b[13] * f6, a6, 0.0);
-    axpy(&mut w1, b[11] * f4, a4, 1.0);
-    axpy(&mut w1, b[9] * f2, a2, 1.0);
-    let mut inner = DMatrix::<f64>::zeros(n, big);
-    mul_into(&mut inner, f6, a6, &w1, 0.0);
-    axpy(&mut inner, b[7] * f6, a6, 1.0);
-    axpy(&mut inner, b[5] * f4, a4, 1.0);
-    axpy(&mut inner, b[3] * f2, a2, 1.0);
+    // U = 2^-s A (A₆ (b₁₃ A₆ + b₁₁ A₄ + b₉ A₂) + b₇ A₆ + b₅ A₄ + b₃ A₂ + b₁ I), powers scaled.
+    axpy(w, b[13] * f6, a6, 0.0);
+    axpy(w, b[11] * f4, a4, 1.0);
+    axpy(w, b[9] * f2, a2, 1.0);
+    mul_top(kernel, n, a6, w, 0.0, f6, v);
+    axpy(v, b[7] * f6, a6, 1.0);
+    axpy(v, b[5] * f4, a4, 1.0);
+    axpy(v, b[3] * f2, a2, 1.0);
     for i in 0..n {
-        inner[(i, i)] += b[1];
+        v[i * n + i] += b[1];
     }
-    let mut u = DMatrix::<f64>::zeros(n, big);
-    mul_into(&mut u, f, a, &inner, b[1]);
-
-    let mut z1 = DMatrix::<f64>::zeros(n, big);
-    axpy(&mut z1, b[12] * f6, a6, 0.0);
-    axpy(&mut z1, b[10] * f4, a4, 1.0);
-    axpy(&mut z1, b[8] * f2, a2, 1.0);
-    let mut v = DMatrix::<f64>::zeros(n, big);
-    mul_into(&mut v, f6, a6, &z1, 0.0);
-    axpy(&mut v, b[6] * f6, a6, 1.0);
-    axpy(&mut v, b[4] * f4, a4, 1.0);
-    axpy(&mut v, b[2] * f2, a2, 1.0);
+    mul_top(kernel, n, a, v, b[1], f, u);
+    // V = A₆ (b₁₂ A₆ + b₁₀ A₄ + b₈ A₂) + b₆ A₆ + b₄ A₄ + b₂ A₂ + b₀ I.
+    axpy(w, b[12] * f6, a6, 0.0);
+    axpy(w, b[10] * f4, a4, 1.0);
+    axpy(w, b[8] * f2, a2, 1.0);
+    mul_top(kernel, n, a6, w, 0.0, f6, v);
+    axpy(v, b[6] * f6, a6, 1.0);
+    axpy(v, b[4] * f4, a4, 1.0);
+    axpy(v, b[2] * f2, a2, 1.0);
     for i in 0..n {
-        v[(i, i)] += b[0];
+        v[i * n + i] += b[0];
     }
-    (u, v)
 }
 
 /// `r = (V − U)⁻¹ (V + U)`, evaluated as `I + 2 (V − U)⁻¹ U` so that the identity part is exact
-/// (this matters for small `‖A‖`, where `r ≈ I + A`), then `s` squarings; on top rows.
+/// (this matters for small `‖A‖`, where `r ≈ I + A`), then `s` squarings; on top rows. `u` holds
+/// U on entry and becomes the result; `q` and `v` are workspace (`v` holds V on entry).
 ///
 /// `V − U` has bottom rows `[0, b₀ I]` and `U` zero bottom rows, so the bottom rows of
 /// `(V − U)⁻¹ U` vanish and its top rows solve `(V − U)₁₁ X = U` with the leading n × n block
 /// only. The squarings use `[[P, G], [0, I]]² = [[P², P G + G], [0, I]]`.
-fn solve_and_square(u: DMatrix<f64>, v: DMatrix<f64>, s: u32) -> Result<DMatrix<f64>> {
-    let (n, big) = u.shape();
-    let q = (&v - &u).columns(0, n).into_owned();
-    let mut r = crate::lu_blocked::solve(q, u)
-        .ok_or(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 })?;
-    r *= 2.0;
+fn solve_and_square(
+    kernel: Kernel,
+    n: usize,
+    mut u: Vec<f64>,
+    q: &mut [f64],
+    v: &mut [f64],
+    s: u32,
+) -> Result<DMatrix<f64>> {
+    let big = u.len() / n;
+    let q = &mut q[..n * n];
+    for ((qi, vi), ui) in q.iter_mut().zip(v.iter()).zip(&u) {
+        *qi = vi - ui;
+    }
+    let solved = match kernel {
+        Kernel::Auto => crate::lu_blocked::solve_in_place(q, n, &mut u),
+        Kernel::General => crate::lu_blocked::solve_general(q, n, &mut u),
+    };
+    if !solved {
+        return Err(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 });
+    }
+    for x in u.iter_mut() {
+        *x *= 2.0;
+    }
     for i in 0..n {
-        r[(i, i)] += 1.0;
+        u[i * n + i] += 1.0;
     }
-    let mut tmp = DMatrix::<f64>::zeros(n, big);
     for _ in 0..s {
-        mul_into(&mut tmp, 1.0, &r, &r, 1.0);
-        std::mem::swap(&mut r, &mut tmp);
+        mul_top(kernel, n, &u, &u, 1.0, 1.0, v);
+        u.copy_from_slice(v);
     }
-    finite_result(r)
+    finite_result(DMatrix::from_vec(n, big, u))
 }
 
-/// `y ← alpha x + beta y` entrywise (nalgebra's `axpy` is for vectors only).
-fn axpy(y: &mut DMatrix<f64>, alpha: f64, x: &DMatrix<f64>, beta: f64) {
-    for (yi, xi) in y.as_mut_slice().iter_mut().zip(x.as_slice()) {
+/// `y ← alpha x + beta y` entrywise.
+fn axpy(y: &mut [f64], alpha: f64, x: &[f64], beta: f64) {
+    for (yi, xi) in y.iter_mut().zip(x) {
         *yi = alpha * xi + beta * *yi;
     }
 }
@@ -468,6 +601,79 @@ fn finite_result(e: DMatrix<f64>) -> Result<DMatrix<f64>> {
         Ok(e)
     } else {
         Err(Error::Overflow { what: "matrix exponential" })
+    }
+}
+
+/// Products `X₁₁ Y` for n ≤ [`MAX`] with the size fixed at compile time, chosen at run time: the
+/// columns of `X₁₁` and the accumulators are arrays the compiler keeps in registers, and nothing
+/// is packed or allocated (matrixmultiply's packing and buffer allocation cost more than the
+/// arithmetic at these sizes).
+mod small {
+    /// Largest n served by the fixed-size kernels.
+    pub(super) const MAX: usize = 16;
+
+    /// `out ← alpha X Y` for `x` (n × n) and `y`, `out` (n × N), column-major.
+    pub(super) fn mul(n: usize, x: &[f64], y: &[f64], alpha: f64, out: &mut [f64]) {
+        macro_rules! dispatch {
+            ($($k:literal)*) => {
+                match n {
+                    $($k => fixed::<$k>(x, y, alpha, out),)*
+                    _ => dynamic(n, x, y, alpha, out),
+                }
+            };
+        }
+        dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+    }
+
+    fn fixed<const N: usize>(x: &[f64], y: &[f64], alpha: f64, out: &mut [f64]) {
+        let Ok(xc) = <&[[f64; N]; N]>::try_from(x.as_chunks::<N>().0) else {
+            return dynamic(N, x, y, alpha, out);
+        };
+        let (yc, _) = y.as_chunks::<N>();
+        let (oc, _) = out.as_chunks_mut::<N>();
+        // Two columns at a time: twice the independent accumulation chains.
+        let mut o_pairs = oc.chunks_exact_mut(2);
+        let mut y_pairs = yc.chunks_exact(2);
+        for (o2, y2) in (&mut o_pairs).zip(&mut y_pairs) {
+            let (mut acc0, mut acc1) = ([0.0; N], [0.0; N]);
+            for (k, xk) in xc.iter().enumerate() {
+                let (s0, s1) = (y2[0][k], y2[1][k]);
+                for i in 0..N {
+                    acc0[i] += xk[i] * s0;
+                    acc1[i] += xk[i] * s1;
+                }
+            }
+            for i in 0..N {
+                o2[0][i] = alpha * acc0[i];
+                o2[1][i] = alpha * acc1[i];
+            }
+        }
+        for (o, yj) in o_pairs.into_remainder().iter_mut().zip(y_pairs.remainder()) {
+            let mut acc = [0.0; N];
+            for (xk, s) in xc.iter().zip(yj) {
+                for i in 0..N {
+                    acc[i] += xk[i] * s;
+                }
+            }
+            for i in 0..N {
+                o[i] = alpha * acc[i];
+            }
+        }
+    }
+
+    /// The same product for a size without a fixed kernel (not reached through [`mul`] for n ≤ MAX).
+    fn dynamic(n: usize, x: &[f64], y: &[f64], alpha: f64, out: &mut [f64]) {
+        for (o, yj) in out.chunks_exact_mut(n).zip(y.chunks_exact(n)) {
+            o.fill(0.0);
+            for (xk, s) in x.chunks_exact(n).zip(yj) {
+                for (oi, xi) in o.iter_mut().zip(xk) {
+                    *oi += xi * s;
+                }
+            }
+            for oi in o.iter_mut() {
+                *oi *= alpha;
+            }
+        }
     }
 }
 
@@ -499,6 +705,54 @@ mod tests {
             }
         }
         assert!(degrees.is_superset(&[3, 5, 7, 9, 13].into()), "degrees covered: {degrees:?}");
+    }
+
+    /// The fixed-size kernels (products and LU, n ≤ 16) against the general path (nalgebra's
+    /// gemm and the blocked LU) on random matrices over every Padé degree, squarings included,
+    /// square and ZOH-shaped, and on the hard cases of `tests/data/expm_cases.json`: the same
+    /// degree and squarings, and results equal to round-off.
+    #[test]
+    fn fixed_size_kernels_equal_the_general_path() {
+        let mut state = 4242u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let check = |top: &DMatrix<f64>, what: &str| {
+            let (fast, info_fast) = expm_core(top, Kernel::Auto).unwrap();
+            let (general, info_general) = expm_core(top, Kernel::General).unwrap();
+            assert_eq!(info_fast, info_general, "{what}");
+            // Products summed in another order (matrixmultiply uses FMA), amplified by the
+            // squarings like any round-off: allow a few eps per squaring.
+            let tol = 64.0 * f64::EPSILON * (1.0 + info_fast.squarings as f64);
+            let diff = (&fast - &general).amax() / general.amax();
+            assert!(
+                diff <= tol,
+                "{what}: {diff:e} (degree {}, s {})",
+                info_fast.pade_degree,
+                info_fast.squarings
+            );
+            info_fast.pade_degree
+        };
+        let mut degrees = std::collections::BTreeSet::new();
+        for n in 1usize..=small::MAX {
+            for m in [0usize, 1, n / 2 + 1] {
+                for scale in [1e-3, 3e-2, 0.3, 1.0, 3.0, 30.0] {
+                    let top = DMatrix::from_fn(n, n + m, |_, _| scale * next());
+                    degrees.insert(check(&top, &format!("n = {n}, m = {m}, scale = {scale}")));
+                }
+            }
+        }
+        assert!(degrees.is_superset(&[3, 5, 7, 9, 13].into()), "degrees covered: {degrees:?}");
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/expm_cases.json");
+        let data: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        for case in data["cases"].as_array().unwrap() {
+            let rows: Vec<Vec<f64>> = serde_json::from_value(case["a"].clone()).unwrap();
+            let a = DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j]);
+            if a.nrows() <= small::MAX {
+                check(&a, case["name"].as_str().unwrap());
+            }
+        }
     }
 
     #[test]
