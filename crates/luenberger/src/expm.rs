@@ -162,7 +162,7 @@ enum Kernel {
 /// The algorithm on top rows `a` (n × N); the input is finite and non-empty.
 ///
 /// All intermediate matrices live in one preallocated workspace of column-major n × N slices
-/// (A², A⁴, A⁶, A⁸, |A|ᵀ and two scratch blocks) plus the output; nothing is allocated after that.
+/// (A², A⁴, A⁶, A⁸, |A| by rows and two scratch blocks) plus the output; nothing is allocated after that.
 fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo)> {
     let (n, big) = a.shape();
     // Column sums of the top rows are those of the full matrix (its bottom rows are zero).
@@ -191,7 +191,7 @@ fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo
         |x: &[f64], y: &[f64], yc: f64, alpha: f64, out: &mut [f64]| mul_top(kernel, n, x, y, yc, alpha, out);
     let mut work = vec![0.0; 7 * nc + 6 * big];
     let (mats, vecs) = work.split_at_mut(7 * nc);
-    let [a2, a4, a6, a8, t1, t2, abs_t] = split_chunks(mats, nc);
+    let [a2, a4, a6, a8, t1, t2, abs_rows] = split_chunks(mats, nc);
     let [v1, v2, v3, v4, v5, v6] = split_chunks(vecs, big);
     let mut out = vec![0.0; nc];
 
@@ -209,7 +209,7 @@ fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo
     // ‖A⁶‖ ≤ ‖A⁴‖‖A²‖: an upper bound keeps the choice safe without forming A⁶ yet.
     let d6_bound = (n4 * n2).powf(1.0 / 6.0);
     let eta1 = d4.max(d6_bound);
-    let mut abs_powers = AbsPowerNorms::new(a, n, abs_t, v1, v2);
+    let mut abs_powers = AbsPowerNorms::new(a, n, abs_rows, v1, v2);
     let finish = |out: Vec<f64>, t1: &mut [f64], t2: &mut [f64], m: usize, s: u32| {
         solve_and_square(kernel, n, out, t1, t2, s).map(|e| (e, info(m, s)))
     };
@@ -227,31 +227,49 @@ fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo
         return Err(overflow());
     }
     let d6 = n6.powf(1.0 / 6.0);
-    // ‖A⁸‖₁ and ‖A¹⁰‖₁ by Hager/Higham 1-norm estimation through matrix-vector products (as
-    // Al-Mohy & Higham do), capped by the submultiplicative bounds from the powers we have.
-    // The estimates are only run when the cheap bounds leave the decision open.
+    // ‖A⁸‖₁ and ‖A¹⁰‖₁: for n ≤ EXACT_NORMS_MAX exactly, from the products A⁴A⁴ (reused by the
+    // degree-9 approximant) and A⁶A⁴, which at these sizes cost less than estimating; above, by
+    // Hager/Higham 1-norm estimation through matrix-vector products (as Al-Mohy & Higham do).
+    // Either is capped by the submultiplicative bound from the powers we have, and neither is
+    // computed when the cheap bounds already decide.
+    let exact_norms = n <= EXACT_NORMS_MAX;
     let n8_bound = (n4 * n4).min(n6 * n2);
     let n10_bound = (n6 * n4).min(n4 * n4 * n2);
     let bounds_decide = d6.max(n8_bound.powf(0.125)) <= THETA7;
     let mut scratch = [v3, v4, v5, v6];
-    let (n8, n10) = if bounds_decide {
-        (n8_bound, n10_bound)
+    let mut have_a8 = false;
+    let n8 = if bounds_decide {
+        n8_bound
+    } else if exact_norms {
+        mul(a4, a4, 0.0, 1.0, a8);
+        have_a8 = true;
+        norm1(a8, n).min(n8_bound)
     } else {
-        let n8 = norm1_estimate(n, &[&*a4, &*a4], &mut scratch).min(n8_bound);
-        (n8, norm1_estimate(n, &[&*a6, &*a4], &mut scratch).min(n10_bound))
+        norm1_estimate(n, &[&*a4, &*a4], &mut scratch).min(n8_bound)
     };
     let d8 = n8.powf(0.125);
-    let d10 = n10.powf(0.1);
     let eta3 = d6.max(d8);
     if eta3 <= THETA7 && ell(&mut abs_powers, one_norm, 7, 0) == 0 {
         pade_low(kernel, n, a, &[&*a2, &*a4, &*a6], &B7, t1, t2, &mut out);
         return finish(out, t1, t2, 7, 0);
     }
     if eta3 <= THETA9 && ell(&mut abs_powers, one_norm, 9, 0) == 0 {
-        mul(a4, a4, 0.0, 1.0, a8);
+        if !have_a8 {
+            mul(a4, a4, 0.0, 1.0, a8);
+        }
         pade_low(kernel, n, a, &[&*a2, &*a4, &*a6, &*a8], &B9, t1, t2, &mut out);
         return finish(out, t1, t2, 9, 0);
     }
+    let n10 = if bounds_decide {
+        n10_bound
+    } else if exact_norms {
+        // Into t2, which the degree-13 evaluation overwrites without reading.
+        mul(a6, a4, 0.0, 1.0, t2);
+        norm1(t2, n).min(n10_bound)
+    } else {
+        norm1_estimate(n, &[&*a6, &*a4], &mut scratch).min(n10_bound)
+    };
+    let d10 = n10.powf(0.1);
     let eta5 = eta3.min(d8.max(d10));
     if !eta5.is_finite() {
         // The powers of A overflowed (‖A‖ beyond ~1e25): e^A cannot be represented either.
@@ -264,6 +282,9 @@ fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo
     pade13_scaled(kernel, n, a, [&*a2, &*a4, &*a6], s, t1, t2, &mut out);
     finish(out, t1, t2, 13, s)
 }
+
+/// Up to this n, `‖A⁸‖₁` and `‖A¹⁰‖₁` are computed exactly from the products (see [`expm_core`]).
+const EXACT_NORMS_MAX: usize = 16;
 
 /// Splits `buf` into `K` consecutive chunks of `len` entries (empty slices if it is too short,
 /// which the callers rule out by construction).
@@ -392,15 +413,19 @@ fn norm1_estimate(n: usize, factors: &[&[f64]], scratch: &mut [&mut [f64]; 4]) -
 
 /// `‖ |A|^p ‖₁` for the few `p` that the `ℓ` correction needs, by `v ← v |A|` products (the 1-norm
 /// of a non-negative matrix is `max(1ᵀ M)`), so it costs `O(p n²)` instead of matrix products.
-/// The row vectors `1ᵀ |A|^k` are computed once, in order, and the norms of all powers so far are
-/// kept, so asking for `p = 7, 11, 15, …` in turn costs no more than asking for the largest.
+/// The row vectors `1ᵀ |A|^k` are advanced once, in order, so asking for `p = 7, 11, 15, …` in turn
+/// costs no more than asking for the largest. For the top rows `[A₁₁, A₁₂]` only the first n
+/// entries of `1ᵀ |A|^k` feed the next step, so the full row of length N is formed only at the
+/// requested `p`.
 struct AbsPowerNorms<'a> {
     a: &'a [f64],
     n: usize,
-    /// `|A|ᵀ` (N × n), filled on first use: `vᵀ |A|` is then a sum of its columns (vectorizable).
-    abs_t: &'a mut [f64],
+    /// Rows of `|A|` (each of length N, contiguous), filled on first use: `vᵀ |A|` is then a sum
+    /// of scaled rows (vectorizable).
+    abs_rows: &'a mut [f64],
     v: &'a mut [f64],
     w: &'a mut [f64],
+    /// `v[..n]` holds the first n entries of `1ᵀ |A|^done`.
     done: usize,
     norms: [f64; ABS_POWERS_KEPT],
 }
@@ -409,38 +434,59 @@ struct AbsPowerNorms<'a> {
 const ABS_POWERS_KEPT: usize = 28;
 
 impl<'a> AbsPowerNorms<'a> {
-    fn new(a: &'a [f64], n: usize, abs_t: &'a mut [f64], v: &'a mut [f64], w: &'a mut [f64]) -> Self {
+    fn new(a: &'a [f64], n: usize, abs_rows: &'a mut [f64], v: &'a mut [f64], w: &'a mut [f64]) -> Self {
         v.fill(1.0);
-        AbsPowerNorms { a, n, abs_t, v, w, done: 0, norms: [f64::NAN; ABS_POWERS_KEPT] }
+        AbsPowerNorms { a, n, abs_rows, v, w, done: 0, norms: [f64::NAN; ABS_POWERS_KEPT] }
+    }
+
+    /// `w[..len] ← Σ_i v_i |A|_{i, ..len}`.
+    fn step(&mut self, len: usize) {
+        let big = self.v.len();
+        let w = &mut self.w[..len];
+        w.fill(0.0);
+        for (row, &vi) in self.abs_rows.chunks_exact(big).zip(&self.v[..self.n]) {
+            for (wj, x) in w.iter_mut().zip(row) {
+                *wj += x * vi;
+            }
+        }
     }
 
     fn norm_of_power(&mut self, p: usize) -> f64 {
-        if p < self.done {
-            return self.norms.get(p).copied().unwrap_or(f64::NAN);
+        if p == 0 {
+            return 1.0;
+        }
+        if let Some(&norm) = self.norms.get(p).filter(|x| !x.is_nan()) {
+            return norm;
         }
         let (n, big) = (self.n, self.v.len());
-        if self.done == 0 && p > 0 {
+        if p < self.done {
+            // Not asked for in increasing order (the callers do): start again from 1ᵀ.
+            self.v.fill(1.0);
+            self.done = 0;
+        }
+        if self.done == 0 {
             for (j, col) in self.a.chunks_exact(n).enumerate() {
                 for (i, x) in col.iter().enumerate() {
-                    self.abs_t[i * big + j] = x.abs();
+                    self.abs_rows[i * big + j] = x.abs();
                 }
             }
         }
-        while self.done < p {
-            // vᵀ|A| = Σ_i v_i |A|_{i,:}; |A| has zero bottom rows, so only v's first n entries count.
-            self.w.fill(0.0);
-            for (row, &vi) in self.abs_t.chunks_exact(big).zip(&self.v[..n]) {
-                for (wj, x) in self.w.iter_mut().zip(row) {
-                    *wj += x * vi;
-                }
-            }
-            std::mem::swap(&mut self.v, &mut self.w);
-            self.done += 1;
-            if self.done < ABS_POWERS_KEPT {
-                self.norms[self.done] = max_entry(self.v);
+        let steps = p - 1 - self.done;
+        if !small::abs_steps(n, self.abs_rows, big, &mut self.v[..n], steps) {
+            for _ in 0..steps {
+                self.step(n);
+                std::mem::swap(&mut self.v, &mut self.w);
             }
         }
-        max_entry(self.v)
+        self.done = p - 1;
+        self.step(big);
+        std::mem::swap(&mut self.v, &mut self.w);
+        self.done = p;
+        let norm = max_entry(self.v);
+        if let Some(slot) = self.norms.get_mut(p) {
+            *slot = norm;
+        }
+        norm
     }
 }
 
@@ -448,18 +494,46 @@ fn max_entry(v: &[f64]) -> f64 {
     v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// `|c_{2m+1}| = (m!)² / ((2m)! (2m+1)!)`, the leading coefficient of the backward error of the
+/// degree-m Padé approximant, as a product to stay in range.
+const fn error_coefficient(m: usize) -> f64 {
+    let p = 2 * m + 1;
+    let mut c = 1.0f64;
+    let mut k = 1;
+    while k <= m {
+        c *= k as f64 / (m + k) as f64;
+        k += 1;
+    }
+    let mut k = 1;
+    while k <= p {
+        c /= k as f64;
+        k += 1;
+    }
+    c
+}
+
+/// [`error_coefficient`] for m = 3, 5, 7, 9, 13, evaluated at compile time (the dozens of
+/// dependent divisions cost about as much as the rest of a 4 × 4 exponential).
+const ERROR_COEF: [f64; 5] = [
+    error_coefficient(3),
+    error_coefficient(5),
+    error_coefficient(7),
+    error_coefficient(9),
+    error_coefficient(13),
+];
+
 /// Al-Mohy & Higham's `ℓ`: extra squarings so that the dominant term `c_{2m+1} A^{2m+1}` of the
 /// backward error of the (already `2^-s`-scaled) approximant stays below `u = 2^-53` relative.
 fn ell(abs_powers: &mut AbsPowerNorms, one_norm: f64, m: usize, s: u32) -> u32 {
     let p = 2 * m + 1;
-    // |c_{2m+1}| = (m!)² / ((2m)! (2m+1)!), as a product to stay in range.
-    let mut c = 1.0f64;
-    for k in 1..=m {
-        c *= k as f64 / (m + k) as f64;
-    }
-    for k in 1..=p {
-        c /= k as f64;
-    }
+    let c = match m {
+        3 => ERROR_COEF[0],
+        5 => ERROR_COEF[1],
+        7 => ERROR_COEF[2],
+        9 => ERROR_COEF[3],
+        13 => ERROR_COEF[4],
+        _ => error_coefficient(m),
+    };
     let scale = 2f64.powi(-(s as i32));
     // ‖|A|^p‖₁ ≤ ‖A‖₁^p, so α ≤ c ‖2^-s A‖₁^{2m}: when that is already below u, ℓ = 0 without the
     // p matrix-vector products (the common case after scaling).
@@ -659,6 +733,43 @@ mod small {
                 o[i] = alpha * acc[i];
             }
         }
+    }
+
+    /// `steps` times `v ← Σ_i v_i r_i` with `r_i` the first n entries of row i of `rows` (rows of
+    /// length `big`, contiguous), in registers; `false` (nothing done) for n > MAX. The same sums
+    /// in the same order as the general loop.
+    pub(super) fn abs_steps(n: usize, rows: &[f64], big: usize, v: &mut [f64], steps: usize) -> bool {
+        macro_rules! dispatch {
+            ($($k:literal)*) => {
+                match n {
+                    $($k => abs_steps_fixed::<$k>(rows, big, v, steps),)*
+                    _ => false,
+                }
+            };
+        }
+        dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+    }
+
+    fn abs_steps_fixed<const N: usize>(rows: &[f64], big: usize, v: &mut [f64], steps: usize) -> bool {
+        let mut m = [[0.0f64; N]; N];
+        for (mi, row) in m.iter_mut().zip(rows.chunks_exact(big)) {
+            mi.copy_from_slice(&row[..N]);
+        }
+        let Ok(v) = <&mut [f64; N]>::try_from(v) else {
+            return false;
+        };
+        let mut x = *v;
+        for _ in 0..steps {
+            let mut w = [0.0f64; N];
+            for (mi, xi) in m.iter().zip(x) {
+                for j in 0..N {
+                    w[j] += mi[j] * xi;
+                }
+            }
+            x = w;
+        }
+        *v = x;
+        true
     }
 
     /// The same product for a size without a fixed kernel (not reached through [`mul`] for n ≤ MAX).
