@@ -7,7 +7,7 @@
 //! width [`BLOCK`]; for n ≤ BLOCK it is the classic unblocked algorithm. Everything works in place
 //! on column-major slices, so `expm` can run it on its preallocated workspace.
 
-use nalgebra::{DMatrixView, DMatrixViewMut};
+use nalgebra::{DMatrixView, DMatrixViewMut, Dyn};
 
 /// Panel width: wide enough for the products to run at speed, narrow enough that the unblocked
 /// panel work stays a small share.
@@ -176,30 +176,56 @@ pub(crate) fn solve_general(q: &mut [f64], n: usize, r: &mut [f64]) -> bool {
         }
         k0 = k1;
     }
+    substitute_rows(q, n, &pivots, r);
+    true
+}
+
+/// `R ← U⁻¹ L⁻¹ P R` for the factors in `q`, on the transpose of R: the rows of R become
+/// contiguous columns of length `nrhs`, so every step of the substitutions inside a diagonal
+/// block is a long vectorizable `axpy` across all right-hand sides (on R itself they would be
+/// short column pieces of length < BLOCK, dominated by loop overhead). Between the diagonal
+/// blocks the updates are products with `Lᵀ` / `Uᵀ` read in place through strided views. Each
+/// entry sees the same operations in the same order as column-by-column substitution.
+fn substitute_rows(q: &[f64], n: usize, pivots: &SmallPivots, r: &mut [f64]) {
     let nrhs = r.len() / n.max(1);
-    // Apply the row interchanges to R in the order they were made.
-    for col in r.chunks_exact_mut(n) {
-        for j in 0..n {
-            let p = pivots.get(j);
-            if p != j {
-                col.swap(p, j);
-            }
+    // rt (nrhs × n): column i is row i of P R.
+    let mut rt = vec![0.0; n * nrhs];
+    for (c, col) in r.chunks_exact(n).enumerate() {
+        for (i, x) in col.iter().enumerate() {
+            rt[i * nrhs + c] = *x;
         }
     }
-    let lu = DMatrixView::from_slice(q, n, n);
+    for j in 0..n {
+        let p = pivots.get(j);
+        if p != j {
+            let (lo, hi) = rt.split_at_mut(p * nrhs);
+            lo[j * nrhs..(j + 1) * nrhs].swap_with_slice(&mut hi[..nrhs]);
+        }
+    }
     // Forward substitution L Y = P R, block by block.
     let mut k0 = 0;
     while k0 < n {
         let kb = BLOCK.min(n - k0);
         let k1 = k0 + kb;
-        for col in r.chunks_exact_mut(n) {
-            forward_unit(q, n, k0, kb, &mut col[k0..k1]);
+        for j in k0..k1 {
+            let (done, rest) = rt.split_at_mut((j + 1) * nrhs);
+            let yj = &done[j * nrhs..];
+            let lcol = &q[j * n + j + 1..j * n + k1];
+            for (row, &lij) in rest.chunks_exact_mut(nrhs).zip(lcol) {
+                if lij != 0.0 {
+                    for (x, y) in row.iter_mut().zip(yj) {
+                        *x -= lij * y;
+                    }
+                }
+            }
         }
         if k1 < n {
-            let l21 = lu.view((k1, k0), (n - k1, kb));
-            let mut rm = DMatrixViewMut::from_slice(r, n, nrhs);
-            let (y1, mut r2) = rm.rows_range_pair_mut(k0..k1, k1..n);
-            r2.gemm(-1.0, &l21, &y1, 1.0);
+            // R₂ᵀ -= Y₁ᵀ L₂₁ᵀ, with L₂₁ᵀ[a, b] = q[(k0 + a) n + k1 + b].
+            let l21t =
+                DMatrixView::<f64, Dyn, Dyn>::from_slice_with_strides(&q[k0 * n + k1..], kb, n - k1, n, 1);
+            let (head, tail) = rt.split_at_mut(k1 * nrhs);
+            let y1t = DMatrixView::from_slice(&head[k0 * nrhs..], nrhs, kb);
+            DMatrixViewMut::from_slice(tail, nrhs, n - k1).gemm(-1.0, &y1t, &l21t, 1.0);
         }
         k0 = k1;
     }
@@ -208,18 +234,36 @@ pub(crate) fn solve_general(q: &mut [f64], n: usize, r: &mut [f64]) -> bool {
     while k1 > 0 {
         let kb = BLOCK.min(k1);
         let k0 = k1 - kb;
-        for col in r.chunks_exact_mut(n) {
-            backward(q, n, k0, kb, &mut col[k0..k1]);
+        for j in (k0..k1).rev() {
+            let (before, from_j) = rt.split_at_mut(j * nrhs);
+            let xj = &mut from_j[..nrhs];
+            let d = q[j * n + j];
+            for x in xj.iter_mut() {
+                *x /= d;
+            }
+            let ucol = &q[j * n + k0..j * n + j];
+            for (row, &uij) in before[k0 * nrhs..].chunks_exact_mut(nrhs).zip(ucol) {
+                if uij != 0.0 {
+                    for (x, y) in row.iter_mut().zip(xj.iter()) {
+                        *x -= uij * y;
+                    }
+                }
+            }
         }
         if k0 > 0 {
-            let u01 = lu.view((0, k0), (k0, kb));
-            let mut rm = DMatrixViewMut::from_slice(r, n, nrhs);
-            let (mut r0, x1) = rm.rows_range_pair_mut(0..k0, k0..k1);
-            r0.gemm(-1.0, &u01, &x1, 1.0);
+            // R₀ᵀ -= X₁ᵀ U₀₁ᵀ, with U₀₁ᵀ[a, b] = q[(k0 + a) n + b].
+            let u01t = DMatrixView::<f64, Dyn, Dyn>::from_slice_with_strides(&q[k0 * n..], kb, k0, n, 1);
+            let (head, tail) = rt.split_at_mut(k0 * nrhs);
+            let x1t = DMatrixView::from_slice(&tail[..kb * nrhs], nrhs, kb);
+            DMatrixViewMut::from_slice(head, nrhs, k0).gemm(-1.0, &x1t, &u01t, 1.0);
         }
         k1 = k0;
     }
-    true
+    for (c, col) in r.chunks_exact_mut(n).enumerate() {
+        for (i, x) in col.iter_mut().enumerate() {
+            *x = rt[i * nrhs + c];
+        }
+    }
 }
 
 /// `x ← L⁻¹ x` for the unit lower triangle of the diagonal block `k0..k0+k` of the column-major
@@ -232,21 +276,6 @@ fn forward_unit(data: &[f64], ld: usize, k0: usize, k: usize, x: &mut [f64]) {
             let col = &data[start + j + 1..start + k];
             for (xi, lij) in x[j + 1..k].iter_mut().zip(col) {
                 *xi -= lij * xj;
-            }
-        }
-    }
-}
-
-/// `x ← U⁻¹ x` for the upper triangle (with diagonal) of the diagonal block `k0..k0+k` of `data`.
-fn backward(data: &[f64], ld: usize, k0: usize, k: usize, x: &mut [f64]) {
-    for j in (0..k).rev() {
-        let start = (k0 + j) * ld + k0;
-        let xj = x[j] / data[start + j];
-        x[j] = xj;
-        if xj != 0.0 {
-            let col = &data[start..start + j];
-            for (xi, uij) in x[..j].iter_mut().zip(col) {
-                *xi -= uij * xj;
             }
         }
     }
