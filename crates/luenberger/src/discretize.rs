@@ -42,6 +42,7 @@ use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
 use crate::validate;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
@@ -156,7 +157,8 @@ pub fn discretize(sys: &ContinuousStateSpace, ts: f64, method: Method) -> Result
     let ts = validate::sample_time(ts)?;
     let (n, m) = (sys.states(), sys.inputs());
     let drift = sys.operating_point().filter(|op| !op.is_equilibrium()).map(|op| op.drift.clone());
-    // The drift travels as one more input column with constant value 1.
+    // The drift travels as one more input column with constant value 1 (without a drift, B and
+    // D are used as they are, not copied).
     let (b_ext, d_ext) = match &drift {
         Some(f) => {
             let mut b = DMatrix::<f64>::zeros(n, m + 1);
@@ -164,9 +166,9 @@ pub fn discretize(sys: &ContinuousStateSpace, ts: f64, method: Method) -> Result
             b.set_column(m, f);
             let mut d = DMatrix::<f64>::zeros(sys.outputs(), m + 1);
             d.view_mut((0, 0), (sys.outputs(), m)).copy_from(sys.d());
-            (b, d)
+            (Cow::Owned(b), Cow::Owned(d))
         }
-        None => (sys.b().clone(), sys.d().clone()),
+        None => (Cow::Borrowed(sys.b()), Cow::Borrowed(sys.d())),
     };
     let (ad, bd_ext, cd, dd_ext) = match method {
         Method::Zoh => zoh(sys.a(), &b_ext, sys.c(), &d_ext, ts)?,
@@ -181,16 +183,21 @@ pub fn discretize(sys: &ContinuousStateSpace, ts: f64, method: Method) -> Result
         Method::ForwardEuler => gbt(sys.a(), &b_ext, sys.c(), &d_ext, ts, 0.0)?,
         Method::BackwardEuler => gbt(sys.a(), &b_ext, sys.c(), &d_ext, ts, 1.0)?,
     };
-    let bd = bd_ext.columns(0, m).into_owned();
-    let dd = dd_ext.columns(0, m).into_owned();
+    // The discrete drift and its feed-through are the last columns of Bd, Dd when there is one.
+    let (bd, dd, drift_d) = if drift.is_some() {
+        let drift_d = (bd_ext.column(m).into_owned(), dd_ext.column(m).into_owned());
+        (bd_ext.columns(0, m).into_owned(), dd_ext.columns(0, m).into_owned(), Some(drift_d))
+    } else {
+        (bd_ext, dd_ext, None)
+    };
     let out = DiscreteStateSpace::new(ad, bd, cd, Some(dd), ts)?;
     match sys.operating_point() {
         None => Ok(out),
         Some(op) => {
             let mut op_d = op.clone();
-            if drift.is_some() {
-                op_d.drift = DVector::from_iterator(n, bd_ext.column(m).iter().copied());
-                op_d.y = &op.y + dd_ext.column(m);
+            if let Some((f_d, y_f)) = drift_d {
+                op_d.drift = DVector::from_iterator(n, f_d.iter().copied());
+                op_d.y = &op.y + y_f;
             }
             out.with_operating_point(op_d)
         }
@@ -230,7 +237,10 @@ fn zoh(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, d: &DMatrix<f64>, t
     top.columns_mut(n, m).copy_from(b);
     top *= ts;
     let (e, _) = expm_block_top(&top)?;
-    Ok((e.columns(0, n).into_owned(), e.columns(n, m).into_owned(), c.clone(), d.clone()))
+    // e = [Φ, Γ] column-major: Φ is the first n² entries, Γ the rest (one copy, not two).
+    let mut phi: Vec<f64> = e.data.into();
+    let gamma = phi.split_off(n * n);
+    Ok((DMatrix::from_vec(n, n, phi), DMatrix::from_vec(n, m, gamma), c.clone(), d.clone()))
 }
 
 fn foh(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, d: &DMatrix<f64>, ts: f64) -> Result<Abcd> {
