@@ -14,6 +14,10 @@ example crates/luenberger/examples/expm_timing.rs. scipy runs with OPENBLAS_NUM_
 (set below, before numpy is imported).
 
 Run from the repository root: /work/venv/bin/python tools/bench_expm_vs_scipy.py [--rounds 3]
+[--native]. With --native the Rust side is built with RUSTFLAGS="-C target-cpu=native" (AVX2/FMA or
+AVX-512 in our own kernels, as OpenBLAS picks at run time) into target/native, so the default
+build's artefacts are not invalidated; without it, the default x86-64 target (SSE2 in our own
+kernels; matrixmultiply, used for n > 16, detects AVX2/AVX-512 at run time either way).
 """
 import os
 
@@ -60,6 +64,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--rounds", type=int, default=3, help="alternating rounds; the best is kept")
     ap.add_argument("--sizes", default="4,14,50,200")
+    ap.add_argument("--native", action="store_true", help="build the Rust side with -C target-cpu=native")
     args = ap.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
     rng = np.random.default_rng(20261213)
@@ -71,8 +76,14 @@ def main():
     tmp = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
     json.dump([{k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in c.items()} for c in cases], tmp)
     tmp.close()
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "luenberger", "--example", "expm_timing"], cwd=ROOT, check=True)
-    exe = os.path.join(ROOT, "target", "release", "examples", "expm_timing")
+    env = dict(os.environ)
+    target = os.path.join(ROOT, "target")
+    if args.native:
+        target = os.path.join(ROOT, "target", "native")
+        env["RUSTFLAGS"] = (env.get("RUSTFLAGS", "") + " -C target-cpu=native").strip()
+        env["CARGO_TARGET_DIR"] = target
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "luenberger", "--example", "expm_timing"], cwd=ROOT, check=True, env=env)
+    exe = os.path.join(target, "release", "examples", "expm_timing")
 
     best = {c["n"]: {"ours_expm": np.inf, "ours_zoh": np.inf, "scipy_expm": np.inf, "scipy_zoh": np.inf} for c in cases}
     ours_results = None
@@ -88,7 +99,8 @@ def main():
             best[n]["scipy_zoh"] = min(best[n]["scipy_zoh"], best_time(lambda: ss.cont2discrete((c["a"], c["b"], c["c"], d), c["ts"], method="zoh")))
     os.unlink(tmp.name)
 
-    print(f"scipy {scipy.__version__}, numpy {np.__version__}, OPENBLAS_NUM_THREADS=1; best of {args.rounds} rounds")
+    build = "target-cpu=native" if args.native else "default target"
+    print(f"scipy {scipy.__version__}, numpy {np.__version__}, OPENBLAS_NUM_THREADS=1; ours: {build}; best of {args.rounds} rounds")
     print(f"{'n':>4} {'expm ours':>11} {'scipy':>11} {'scipy/ours':>10} | {'ZOH ours':>11} {'scipy':>11} {'scipy/ours':>10} | "
           f"{'|ours-scipy|':>12} {'ours err':>9} {'scipy err':>9}")
     rows = []
