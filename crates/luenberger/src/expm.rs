@@ -206,9 +206,9 @@ fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo
         return Err(overflow());
     }
     let d4 = n4.powf(0.25);
-    // ‖A⁶‖ ≤ ‖A⁴‖‖A²‖: an upper bound keeps the choice safe without forming A⁶ yet.
-    let d6_bound = (n4 * n2).powf(1.0 / 6.0);
-    let eta1 = d4.max(d6_bound);
+    // ‖A⁶‖ ≤ ‖A⁴‖‖A²‖: an upper bound keeps the choice safe without forming A⁶ yet. eta1 is
+    // only compared with θ₃ < θ₅: when d4 alone exceeds θ₅ the bound (a `powf`) is not needed.
+    let eta1 = if d4 > THETA5 { d4 } else { d4.max((n4 * n2).powf(1.0 / 6.0)) };
     let mut abs_powers = AbsPowerNorms::new(a, n, abs_rows, v1, v2);
     let finish = |out: Vec<f64>, t1: &mut [f64], t2: &mut [f64], m: usize, s: u32| {
         solve_and_square(kernel, n, out, t1, t2, s).map(|e| (e, info(m, s)))
@@ -235,7 +235,7 @@ fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo
     let exact_norms = n <= EXACT_NORMS_MAX;
     let n8_bound = (n4 * n4).min(n6 * n2);
     let n10_bound = (n6 * n4).min(n4 * n4 * n2);
-    let bounds_decide = d6.max(n8_bound.powf(0.125)) <= THETA7;
+    let bounds_decide = d6 <= THETA7 && n8_bound.powf(0.125) <= THETA7;
     let mut scratch = [v3, v4, v5, v6];
     let mut have_a8 = false;
     let n8 = if bounds_decide {
