@@ -444,9 +444,25 @@ impl<'a> AbsPowerNorms<'a> {
         let big = self.v.len();
         let w = &mut self.w[..len];
         w.fill(0.0);
-        for (row, &vi) in self.abs_rows.chunks_exact(big).zip(&self.v[..self.n]) {
-            for (wj, x) in w.iter_mut().zip(row) {
-                *wj += x * vi;
+        // Four rows per pass over w (the same additions in the same order, a quarter of the
+        // loads and stores of w).
+        let mut rows = self.abs_rows.chunks_exact(big).zip(&self.v[..self.n]);
+        loop {
+            match (rows.next(), rows.next(), rows.next(), rows.next()) {
+                (Some((r0, &v0)), Some((r1, &v1)), Some((r2, &v2)), Some((r3, &v3))) => {
+                    let (r0, r1, r2, r3) = (&r0[..len], &r1[..len], &r2[..len], &r3[..len]);
+                    for (j, wj) in w.iter_mut().enumerate() {
+                        *wj = (((*wj + r0[j] * v0) + r1[j] * v1) + r2[j] * v2) + r3[j] * v3;
+                    }
+                }
+                (first, second, third, _) => {
+                    for (row, vi) in [first, second, third].into_iter().flatten() {
+                        for (wj, x) in w.iter_mut().zip(row) {
+                            *wj += x * vi;
+                        }
+                    }
+                    break;
+                }
             }
         }
     }
