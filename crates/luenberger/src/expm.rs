@@ -205,7 +205,9 @@ fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo
         // astronomically large entries, which the Padé step could not resolve in f64 anyway).
         return Err(overflow());
     }
-    let d4 = n4.powf(0.25);
+    // Fourth and eighth roots by repeated square roots (correctly rounded each, so within an ulp
+    // of `powf` and several times cheaper).
+    let d4 = n4.sqrt().sqrt();
     // ‖A⁶‖ ≤ ‖A⁴‖‖A²‖: an upper bound keeps the choice safe without forming A⁶ yet. eta1 is
     // only compared with θ₃ < θ₅: when d4 alone exceeds θ₅ the bound (a `powf`) is not needed.
     let eta1 = if d4 > THETA5 { d4 } else { d4.max((n4 * n2).powf(1.0 / 6.0)) };
@@ -235,7 +237,7 @@ fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo
     let exact_norms = n <= EXACT_NORMS_MAX;
     let n8_bound = (n4 * n4).min(n6 * n2);
     let n10_bound = (n6 * n4).min(n4 * n4 * n2);
-    let bounds_decide = d6 <= THETA7 && n8_bound.powf(0.125) <= THETA7;
+    let bounds_decide = d6 <= THETA7 && n8_bound.sqrt().sqrt().sqrt() <= THETA7;
     let mut scratch = [v3, v4, v5, v6];
     let mut have_a8 = false;
     let n8 = if bounds_decide {
@@ -247,7 +249,7 @@ fn expm_core(a: &DMatrix<f64>, kernel: Kernel) -> Result<(DMatrix<f64>, ExpmInfo
     } else {
         norm1_estimate(n, &[&*a4, &*a4], &mut scratch).min(n8_bound)
     };
-    let d8 = n8.powf(0.125);
+    let d8 = n8.sqrt().sqrt().sqrt();
     let eta3 = d6.max(d8);
     if eta3 <= THETA7 && ell(&mut abs_powers, one_norm, 7, 0) == 0 {
         pade_low(kernel, n, a, &[&*a2, &*a4, &*a6], &B7, t1, t2, &mut out);
