@@ -71,9 +71,7 @@ fn solve_fixed<const N: usize>(q: &mut [f64], r: &mut [f64]) -> bool {
         let l = lower[j];
         for col in m[j + 1..].iter_mut() {
             let ujc = col[j];
-            for i in 0..N {
-                col[i] -= l[i] * ujc;
-            }
+            sub_scaled_tail(col, &l, ujc, j + 1);
         }
     }
     // upper[j]: column j of U above the diagonal, zero from the diagonal down.
@@ -92,9 +90,7 @@ fn solve_fixed<const N: usize>(q: &mut [f64], r: &mut [f64]) -> bool {
     for (j, l) in lower.iter().enumerate() {
         for col in cols.iter_mut() {
             let xj = col[j];
-            for i in 0..N {
-                col[i] -= l[i] * xj;
-            }
+            sub_scaled_tail(col, l, xj, j + 1);
         }
     }
     for j in (0..N).rev() {
@@ -102,15 +98,45 @@ fn solve_fixed<const N: usize>(q: &mut [f64], r: &mut [f64]) -> bool {
         for col in cols.iter_mut() {
             let xj = col[j] / d;
             col[j] = xj;
-            for i in 0..N {
-                col[i] -= u[i] * xj;
-            }
+            sub_scaled_head(col, &u, xj, j);
         }
     }
     for (qc, mc) in q.chunks_exact_mut(N).zip(m.iter()) {
         qc.copy_from_slice(mc);
     }
     true
+}
+
+/// `x ← x − s c` where `c` is zero above row `from`: when that covers the whole first half, only
+/// the second half is touched (both halves have compile-time lengths, so both branches stay
+/// unrolled whole-vector code).
+#[inline(always)]
+fn sub_scaled_tail<const N: usize>(x: &mut [f64; N], c: &[f64; N], s: f64, from: usize) {
+    let h = N / 2;
+    if from >= h {
+        for (xi, ci) in x[h..].iter_mut().zip(&c[h..]) {
+            *xi -= ci * s;
+        }
+    } else {
+        for i in 0..N {
+            x[i] -= c[i] * s;
+        }
+    }
+}
+
+/// `x ← x − s c` where `c` is zero from row `to` on: the mirror of [`sub_scaled_tail`].
+#[inline(always)]
+fn sub_scaled_head<const N: usize>(x: &mut [f64; N], c: &[f64; N], s: f64, to: usize) {
+    let h = N / 2;
+    if to <= h {
+        for (xi, ci) in x[..h].iter_mut().zip(&c[..h]) {
+            *xi -= ci * s;
+        }
+    } else {
+        for i in 0..N {
+            x[i] -= c[i] * s;
+        }
+    }
 }
 
 /// The blocked algorithm for any n.
