@@ -38,7 +38,7 @@
 use super::eigenvectors::condition_real;
 use super::{InputBasis, MethodOutcome, PlaceOptions, PoleItem};
 use crate::error::{Error, Result};
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{Complex, ComplexField, DMatrix};
 
 type C64 = Complex<f64>;
 
@@ -88,80 +88,79 @@ pub(crate) fn place_robust(
     t.columns_mut(0, nc).copy_from(&t1);
     t.columns_mut(nc, r).copy_from(&basis.u_r);
 
-    // Admissible subspaces, one per item (conjugates share the conjugate basis).
-    let mut bases: Vec<DMatrix<C64>> = Vec::with_capacity(items.len());
+    // Admissible subspaces, one per item (a repeated item shares the basis of its first
+    // occurrence). Real poles get real bases, pairs `S = S_re + i S_im` with `Sᴴ S = I`.
+    let mut bases: Vec<Basis> = Vec::with_capacity(items.len());
     for (i, it) in items.iter().enumerate() {
-        let lambda = match *it {
-            PoleItem::Real(x) => C64::new(x, 0.0),
-            PoleItem::Pair(c) => c,
-        };
         if let Some(j) = (0..i).find(|&j| items[j] == *it) {
             let s = bases[j].clone();
             bases.push(s);
             continue;
         }
-        let mut s = admissible_basis(&h, &f, lambda)?;
-        if matches!(it, PoleItem::Real(_)) {
-            // Real λ gives a real subspace; drop rounding noise so x stays real.
-            s.apply(|z| z.im = 0.0);
-        }
-        bases.push(s);
+        let b = match *it {
+            PoleItem::Real(x) => Basis::Real(admissible_basis_real(&h, &f, x)?),
+            PoleItem::Pair(c) => {
+                let s = admissible_basis(&h, &f, c)?;
+                Basis::Pair { re: s.map(|z| z.re), im: s.map(|z| z.im) }
+            }
+        };
+        bases.push(b);
     }
 
-    // Column layout of X.
-    let mut cols: Vec<(usize, bool)> = Vec::with_capacity(n); // (item, first of a pair)
+    // Column layout of X_r: one column per real pole, (Re x, Im x) per pair.
+    let mut cols: Vec<usize> = Vec::with_capacity(n); // item of the (first) column
     for (i, it) in items.iter().enumerate() {
         match it {
-            PoleItem::Real(_) => cols.push((i, false)),
+            PoleItem::Real(_) => cols.push(i),
             PoleItem::Pair(_) => {
-                cols.push((i, true));
-                cols.push((i, false));
+                cols.push(i);
+                cols.push(i);
             }
         }
     }
 
-    let mut x = initial_vectors(items, &bases, n, 0);
-    let mut xinv = x.clone().lu().try_inverse();
-    let mut attempt = 1;
-    while xinv.is_none() || !all_finite(xinv.as_ref()) {
+    let mut ws = Workspace::new(n, bases.iter().map(Basis::dim).max().unwrap_or(1));
+    let mut attempt = 0;
+    loop {
+        initial_vectors(items, &bases, n, attempt, &mut ws.x);
+        if ws.refresh_inverse() {
+            break;
+        }
+        attempt += 1;
         if attempt > 4 {
             return Err(Error::Singular { what: "initial eigenvector matrix X", rcond: 0.0 });
         }
-        x = initial_vectors(items, &bases, n, attempt);
-        xinv = x.clone().lu().try_inverse();
-        attempt += 1;
     }
-    let mut xinv = xinv.unwrap_or_else(|| DMatrix::identity(n, n));
 
-    let free = bases.iter().any(|s| s.ncols() > 1);
+    let free = bases.iter().any(|s| s.dim() > 1);
     let mut iterations = 0;
     let mut converged = !free;
+    let mut last_gain = 0.0;
     let mut warnings = Vec::new();
     if free {
-        for _sweep in 0..options.max_iterations {
+        for sweep in 0..options.max_iterations {
+            if sweep > 0 && !ws.refresh_inverse() {
+                // Refresh X⁻¹ so rounding in the rank-one updates cannot accumulate.
+                return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 });
+            }
             iterations += 1;
             let mut log_gain = 0.0;
             let mut j = 0;
             while j < n {
-                let (item, _) = cols[j];
-                let s = &bases[item];
-                match items[item] {
-                    PoleItem::Real(_) => {
-                        log_gain += update_real(&mut x, &mut xinv, s, j);
+                let item = cols[j];
+                match &bases[item] {
+                    Basis::Real(s) => {
+                        log_gain += ws.update_real(s, j);
                         j += 1;
                     }
-                    PoleItem::Pair(_) => {
-                        log_gain += update_pair(&mut x, &mut xinv, s, j);
+                    Basis::Pair { re, im } => {
+                        log_gain += ws.update_pair(re, im, j);
                         j += 2;
                     }
                 }
             }
-            // Refresh X⁻¹ so rounding in the rank-one updates cannot accumulate.
-            match x.clone().lu().try_inverse() {
-                Some(inv) if all_finite(Some(&inv)) => xinv = inv,
-                _ => return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 }),
-            }
-            if log_gain.exp_m1() < options.relative_tolerance {
+            last_gain = log_gain.exp_m1();
+            if last_gain < options.relative_tolerance {
                 converged = true;
                 break;
             }
@@ -169,32 +168,23 @@ pub(crate) fn place_robust(
     }
     if !converged {
         warnings.push(format!(
-            "robust iteration not converged within {} sweeps (relative tolerance {:.1e})",
-            options.max_iterations, options.relative_tolerance
+            "robust iteration not converged within {} sweeps: the last sweep still increased |det X| by {:.1e} (relative tolerance {:.1e})",
+            options.max_iterations, last_gain, options.relative_tolerance
         ));
     }
 
     // Back to original coordinates; real basis and block-diagonal Λ_r.
-    let xo = t.map(|v| C64::new(v, 0.0)) * &x;
-    let mut xr = DMatrix::zeros(n, n);
-    let mut scaled = DMatrix::zeros(n, n);
+    let xh = DMatrix::from_column_slice(n, n, &ws.x);
+    let xr = &t * &xh;
+    let mut scaled = xr.clone();
     let mut j = 0;
     while j < n {
-        let (item, _) = cols[j];
-        match items[item] {
-            PoleItem::Real(_) => {
-                for i in 0..n {
-                    xr[(i, j)] = xo[(i, j)].re;
-                    scaled[(i, j)] = xo[(i, j)].re;
-                }
-                j += 1;
-            }
+        match items[cols[j]] {
+            PoleItem::Real(_) => j += 1,
             PoleItem::Pair(_) => {
-                for i in 0..n {
-                    xr[(i, j)] = xo[(i, j)].re;
-                    xr[(i, j + 1)] = xo[(i, j)].im;
-                    scaled[(i, j)] = std::f64::consts::SQRT_2 * xo[(i, j)].re;
-                    scaled[(i, j + 1)] = std::f64::consts::SQRT_2 * xo[(i, j)].im;
+                // Unit complex column x = u + i v ↔ real columns √2 (u, v) for κ.
+                for jj in [j, j + 1] {
+                    scaled.column_mut(jj).scale_mut(std::f64::consts::SQRT_2);
                 }
                 j += 2;
             }
@@ -219,8 +209,278 @@ pub(crate) fn place_robust(
     })
 }
 
-fn all_finite(m: Option<&DMatrix<C64>>) -> bool {
-    m.is_some_and(|m| m.iter().all(|z| z.re.is_finite() && z.im.is_finite()))
+/// Orthonormal basis of an admissible subspace.
+#[derive(Clone)]
+enum Basis {
+    /// Real pole: real n x d.
+    Real(DMatrix<f64>),
+    /// Complex pole: `S = re + i im`, n x d each.
+    Pair { re: DMatrix<f64>, im: DMatrix<f64> },
+}
+
+impl Basis {
+    fn dim(&self) -> usize {
+        match self {
+            Basis::Real(s) => s.ncols(),
+            Basis::Pair { re, .. } => re.ncols(),
+        }
+    }
+}
+
+/// The iterate in real arithmetic: `X_r` (column-major, n x n) and `Y = X_r⁻¹` stored
+/// transposed, so that row k of `Y` is the contiguous column k of `yt`. A conjugate pair
+/// `x, x̄` of the complex eigenvector matrix is the real column pair `(Re x, Im x)`; since
+/// `[x, x̄] = [u, v] [[1, 1], [i, −i]]`, `|det X| = 2^(pairs) |det X_r|` and the |det X| ascent
+/// runs on `X_r` without any complex n x n arithmetic.
+struct Workspace {
+    n: usize,
+    x: Vec<f64>,
+    yt: Vec<f64>,
+    row_a: Vec<f64>,
+    row_b: Vec<f64>,
+    du: Vec<f64>,
+    dv: Vec<f64>,
+    c: Vec<C64>,
+    p: Vec<C64>,
+    q: Vec<C64>,
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    // Four accumulators: independent chains let the compiler vectorize.
+    let mut s = [0.0; 4];
+    let ca = a.chunks_exact(4);
+    let cb = b.chunks_exact(4);
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            s[k] += x[k] * y[k];
+        }
+    }
+    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        t += x * y;
+    }
+    t
+}
+
+fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
+    }
+}
+
+impl Workspace {
+    fn new(n: usize, d: usize) -> Self {
+        Workspace {
+            n,
+            x: vec![0.0; n * n],
+            yt: vec![0.0; n * n],
+            row_a: vec![0.0; n],
+            row_b: vec![0.0; n],
+            du: vec![0.0; n],
+            dv: vec![0.0; n],
+            c: vec![ZERO; d],
+            p: vec![ZERO; d],
+            q: vec![ZERO; d],
+        }
+    }
+
+    /// `yt = (X_rᵀ)⁻¹`; false when X_r is singular to working precision.
+    fn refresh_inverse(&mut self) -> bool {
+        let n = self.n;
+        let xt = DMatrix::from_fn(n, n, |i, j| self.x[i * n + j]);
+        match xt.lu().try_inverse() {
+            Some(inv) if inv.iter().all(|v| v.is_finite()) => {
+                self.yt.copy_from_slice(inv.as_slice());
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// Sherman–Morrison after column j of X_r changed by `du` (kept in `self.du`); `den` is
+    /// `1 + Y_j · du`. Rows k ≠ j: `Y_k −= (Y_k · du / den) Y_j`; row j: `Y_j /= den`.
+    fn rank_one(&mut self, j: usize, den: f64) {
+        let n = self.n;
+        for k in 0..n {
+            if k == j {
+                continue;
+            }
+            let col = &mut self.yt[k * n..(k + 1) * n];
+            let s = dot(col, &self.du);
+            if s != 0.0 {
+                axpy(-s / den, &self.row_a, col);
+            }
+        }
+        for v in &mut self.yt[j * n..(j + 1) * n] {
+            *v /= den;
+        }
+    }
+
+    /// KNV0 step for the real pole at column j: the admissible unit vector that maximizes
+    /// |det X_r| with the other columns fixed. Returns `ln` of the determinant gain.
+    fn update_real(&mut self, s: &DMatrix<f64>, j: usize) -> f64 {
+        let n = self.n;
+        let d = s.ncols();
+        self.row_a.copy_from_slice(&self.yt[j * n..(j + 1) * n]);
+        let sl = s.as_slice();
+        // y = Y_j is orthogonal to every other column; x = S Sᵀ y / ‖Sᵀ y‖ and the gain is ‖Sᵀ y‖.
+        let mut cn2 = 0.0;
+        for k in 0..d {
+            let ck = dot(&sl[k * n..(k + 1) * n], &self.row_a);
+            self.c[k] = C64::new(ck, 0.0);
+            cn2 += ck * ck;
+        }
+        let cn = cn2.sqrt();
+        // The current column is admissible and gives gain 1: nothing to win below rounding.
+        if !(cn > 1.0 + 4.0 * f64::EPSILON) || !cn.is_finite() {
+            return 0.0;
+        }
+        self.du.iter_mut().for_each(|v| *v = 0.0);
+        for k in 0..d {
+            axpy(self.c[k].re / cn, &sl[k * n..(k + 1) * n], &mut self.du);
+        }
+        let nrm = dot(&self.du, &self.du).sqrt();
+        if !(nrm > 0.0) {
+            return 0.0;
+        }
+        let col = &mut self.x[j * n..(j + 1) * n];
+        for i in 0..n {
+            let new = self.du[i] / nrm;
+            self.du[i] = new - col[i];
+            col[i] = new;
+        }
+        let den = 1.0 + dot(&self.row_a, &self.du);
+        if !(den.abs() > 1.0) {
+            // Cannot happen in exact arithmetic (den = ‖Sᵀ y‖ > 1); undo and skip.
+            for i in 0..n {
+                col[i] -= self.du[i];
+            }
+            return 0.0;
+        }
+        self.rank_one(j, den);
+        den.abs().ln()
+    }
+
+    /// Exact |det X| maximizer for the pair at columns j, j+1 (`u`, `v` with `x = u + i v`).
+    /// With rows `a = Y_j`, `b = Y_{j+1}` and `x = S c`, the determinant ratio is
+    /// `Im(conj(aᵀ S c) · bᵀ S c) = cᴴ H c`, `H = (f gᴴ − g fᴴ) / 2i`, `f = conj(Sᵀ a)`,
+    /// `g = conj(Sᵀ b)`: a rank-2 Hermitian form whose extreme eigenvector (a 2x2 problem in
+    /// span(f, g)) is the exact maximizer. Returns `ln` of the gain.
+    fn update_pair(&mut self, sre: &DMatrix<f64>, sim: &DMatrix<f64>, j: usize) -> f64 {
+        let n = self.n;
+        let d = sre.ncols();
+        self.row_a.copy_from_slice(&self.yt[j * n..(j + 1) * n]);
+        self.row_b.copy_from_slice(&self.yt[(j + 1) * n..(j + 2) * n]);
+        let (sr, si) = (sre.as_slice(), sim.as_slice());
+        let mut nf2 = 0.0;
+        for k in 0..d {
+            let (cr, ci) = (&sr[k * n..(k + 1) * n], &si[k * n..(k + 1) * n]);
+            // f = conj(Sᵀ a), g = conj(Sᵀ b).
+            self.p[k] = C64::new(dot(cr, &self.row_a), -dot(ci, &self.row_a));
+            self.q[k] = C64::new(dot(cr, &self.row_b), -dot(ci, &self.row_b));
+            nf2 += self.p[k].norm_sqr();
+        }
+        let nf = nf2.sqrt();
+        if !(nf > 1e-300) || !nf.is_finite() {
+            return 0.0;
+        }
+        // e1 = f/|f|, g = γ1 e1 + γ2 e2.
+        let mut g1 = ZERO;
+        for k in 0..d {
+            g1 += (self.p[k] / nf).conj() * self.q[k];
+        }
+        let mut g2sq = 0.0;
+        for k in 0..d {
+            let r = self.q[k] - self.p[k] / nf * g1;
+            g2sq += r.norm_sqr();
+        }
+        let g2 = g2sq.sqrt();
+        let h11 = -nf * g1.im;
+        let (mu, v1, v2) = if !(g2 > 1e-14 * (g1.norm() + g2)) {
+            (h11, ONE, ZERO)
+        } else {
+            let h21 = C64::new(0.0, 0.5 * nf * g2);
+            let rad = (h11 * h11 + nf * nf * g2 * g2).sqrt();
+            let mu = 0.5 * (h11 + if h11 >= 0.0 { rad } else { -rad });
+            let nv = (mu * mu + h21.norm_sqr()).sqrt();
+            (mu, C64::new(mu / nv, 0.0), h21 / nv)
+        };
+        if !(mu.abs() > 1.0 + 4.0 * f64::EPSILON) || !mu.is_finite() {
+            return 0.0;
+        }
+        // c = v1 e1 + v2 e2 with e2 = (g − γ1 e1)/γ2.
+        for k in 0..d {
+            let e1 = self.p[k] / nf;
+            let e2 = if v2 == ZERO { ZERO } else { (self.q[k] - e1 * g1) / g2 };
+            self.c[k] = v1 * e1 + v2 * e2;
+        }
+        // x = S c: u = S_re c_re − S_im c_im, v = S_re c_im + S_im c_re.
+        self.du.iter_mut().for_each(|v| *v = 0.0);
+        self.dv.iter_mut().for_each(|v| *v = 0.0);
+        for k in 0..d {
+            let (cr, ci) = (&sr[k * n..(k + 1) * n], &si[k * n..(k + 1) * n]);
+            let ck = self.c[k];
+            axpy(ck.re, cr, &mut self.du);
+            axpy(-ck.im, ci, &mut self.du);
+            axpy(ck.im, cr, &mut self.dv);
+            axpy(ck.re, ci, &mut self.dv);
+        }
+        let nrm = (dot(&self.du, &self.du) + dot(&self.dv, &self.dv)).sqrt();
+        if !(nrm > 0.0) {
+            return 0.0;
+        }
+        {
+            let (left, right) = self.x.split_at_mut((j + 1) * n);
+            let cu = &mut left[j * n..];
+            let cv = &mut right[..n];
+            for i in 0..n {
+                let (nu, nv) = (self.du[i] / nrm, self.dv[i] / nrm);
+                self.du[i] = nu - cu[i];
+                self.dv[i] = nv - cv[i];
+                cu[i] = nu;
+                cv[i] = nv;
+            }
+        }
+        // Woodbury: C = I + [a; b] [du, dv]; Y_k −= [Y_k·du, Y_k·dv] C⁻¹ [a; b]; rows j, j+1 ← C⁻¹ [a; b].
+        let c11 = 1.0 + dot(&self.row_a, &self.du);
+        let c12 = dot(&self.row_a, &self.dv);
+        let c21 = dot(&self.row_b, &self.du);
+        let c22 = 1.0 + dot(&self.row_b, &self.dv);
+        let det = c11 * c22 - c12 * c21;
+        if !(det.abs() > 1.0) || !det.is_finite() {
+            // Cannot happen in exact arithmetic (|det| = |μ| > 1); undo and skip.
+            let (left, right) = self.x.split_at_mut((j + 1) * n);
+            for i in 0..n {
+                left[j * n + i] -= self.du[i];
+                right[i] -= self.dv[i];
+            }
+            return 0.0;
+        }
+        let (i11, i12, i21, i22) = (c22 / det, -c12 / det, -c21 / det, c11 / det);
+        for k in 0..n {
+            if k == j || k == j + 1 {
+                continue;
+            }
+            let col = &mut self.yt[k * n..(k + 1) * n];
+            let s1 = dot(col, &self.du);
+            let s2 = dot(col, &self.dv);
+            let w1 = s1 * i11 + s2 * i21;
+            let w2 = s1 * i12 + s2 * i22;
+            for i in 0..n {
+                col[i] -= w1 * self.row_a[i] + w2 * self.row_b[i];
+            }
+        }
+        let (left, right) = self.yt.split_at_mut((j + 1) * n);
+        let ra = &mut left[j * n..];
+        let rb = &mut right[..n];
+        for i in 0..n {
+            let (a, b) = (self.row_a[i], self.row_b[i]);
+            ra[i] = i11 * a + i12 * b;
+            rb[i] = i21 * a + i22 * b;
+        }
+        det.abs().ln()
+    }
 }
 
 /// Real block-diagonal matrix with the requested spectrum: `λ` for a real pole,
@@ -266,31 +526,54 @@ fn admissible_basis(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: C64) -> Result<D
     Ok(spanning.qr().q())
 }
 
+/// [`admissible_basis`] for a real pole, in real arithmetic (the subspace is real).
+fn admissible_basis_real(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: f64) -> Result<DMatrix<f64>> {
+    let nc = h.nrows();
+    let r = f.ncols();
+    let n = nc + r;
+    match hessenberg_solve(h, lambda, -f) {
+        Some(w) => {
+            let mut m = DMatrix::zeros(n, r);
+            m.rows_mut(0, nc).copy_from(&w);
+            for k in 0..r {
+                m[(nc + k, k)] = 1.0;
+            }
+            Ok(m.qr().q())
+        }
+        None => Ok(null_space_svd(h, f, lambda)?.qr().q()),
+    }
+}
+
 /// Solves `(H − λI) W = R` for upper Hessenberg `H` by Gaussian elimination with partial pivoting
-/// (O(n²) factorization). `None` when a pivot is negligible against `‖H − λI‖`.
-fn hessenberg_solve(h: &DMatrix<f64>, lambda: C64, mut rhs: DMatrix<C64>) -> Option<DMatrix<C64>> {
+/// (O(n²) factorization, column-oriented back substitution). `None` when a pivot is negligible
+/// against `‖H − λI‖`.
+fn hessenberg_solve<T: ComplexField<RealField = f64> + Copy>(
+    h: &DMatrix<f64>,
+    lambda: T,
+    mut rhs: DMatrix<T>,
+) -> Option<DMatrix<T>> {
     let n = h.nrows();
-    let mut m = h.map(|v| C64::new(v, 0.0));
+    let mut m: DMatrix<T> = h.map(|v| T::from_real(v));
     let mut scale = 0.0_f64;
     for i in 0..n {
         m[(i, i)] -= lambda;
     }
     for z in m.iter() {
-        scale = scale.max(z.norm());
+        scale = scale.max(z.modulus());
     }
     let tiny = (n as f64) * f64::EPSILON * scale.max(f64::MIN_POSITIVE) * 4.0;
     let nr = rhs.ncols();
     for k in 0..n.saturating_sub(1) {
-        if m[(k + 1, k)].norm() > m[(k, k)].norm() {
+        if m[(k + 1, k)].modulus() > m[(k, k)].modulus() {
             m.swap_rows(k, k + 1);
             rhs.swap_rows(k, k + 1);
         }
         let piv = m[(k, k)];
-        if piv.norm() <= tiny {
+        if piv.modulus() <= tiny {
             return None;
         }
         let l = m[(k + 1, k)] / piv;
-        if l != ZERO {
+        if l != T::zero() {
             for j in k..n {
                 let v = m[(k, j)];
                 m[(k + 1, j)] -= l * v;
@@ -301,19 +584,21 @@ fn hessenberg_solve(h: &DMatrix<f64>, lambda: C64, mut rhs: DMatrix<C64>) -> Opt
             }
         }
     }
-    if n > 0 && m[(n - 1, n - 1)].norm() <= tiny {
+    if n > 0 && m[(n - 1, n - 1)].modulus() <= tiny {
         return None;
     }
     for j in 0..nr {
+        let mut col = rhs.column_mut(j);
         for i in (0..n).rev() {
-            let mut s = rhs[(i, j)];
-            for k in i + 1..n {
-                s -= m[(i, k)] * rhs[(k, j)];
+            let xi = col[i] / m[(i, i)];
+            col[i] = xi;
+            let mcol = m.column(i);
+            for k in 0..i {
+                col[k] -= mcol[k] * xi;
             }
-            rhs[(i, j)] = s / m[(i, i)];
         }
     }
-    if rhs.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+    if rhs.iter().all(|z| z.modulus().is_finite()) {
         Some(rhs)
     } else {
         None
@@ -322,18 +607,22 @@ fn hessenberg_solve(h: &DMatrix<f64>, lambda: C64, mut rhs: DMatrix<C64>) -> Opt
 
 /// Null space of `[H − λI, F]` by an SVD of the zero-padded square matrix: the right singular
 /// vectors of the r smallest singular values, plus any further ones that are negligible.
-fn null_space_svd(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: C64) -> Result<DMatrix<C64>> {
+fn null_space_svd<T: ComplexField<RealField = f64> + Copy>(
+    h: &DMatrix<f64>,
+    f: &DMatrix<f64>,
+    lambda: T,
+) -> Result<DMatrix<T>> {
     let nc = h.nrows();
     let r = f.ncols();
     let n = nc + r;
-    let mut m = DMatrix::<C64>::zeros(n, n);
+    let mut m = DMatrix::<T>::zeros(n, n);
     for i in 0..nc {
         for j in 0..nc {
-            m[(i, j)] = C64::new(h[(i, j)], 0.0);
+            m[(i, j)] = T::from_real(h[(i, j)]);
         }
         m[(i, i)] -= lambda;
         for j in 0..r {
-            m[(i, nc + j)] = C64::new(f[(i, j)], 0.0);
+            m[(i, nc + j)] = T::from_real(f[(i, j)]);
         }
     }
     let bound = 100 * n.max(1);
@@ -341,22 +630,24 @@ fn null_space_svd(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: C64) -> Result<DMa
         .ok_or(Error::NoConvergence { algorithm: "SVD null space", iterations: bound })?;
     let vt = svd.v_t.ok_or(Error::NoConvergence { algorithm: "SVD null space", iterations: bound })?;
     let s = svd.singular_values;
+    // nalgebra leaves the singular values unordered: sort, then take the r smallest plus any
+    // further negligible ones.
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| s[b].total_cmp(&s[a]));
     let smax = s.iter().copied().fold(0.0, f64::max);
     let tol = (n as f64) * f64::EPSILON * smax.max(f64::MIN_POSITIVE) * 10.0;
-    // Sorted descending: the last r rows of Vᴴ are always in; earlier ones if negligible.
     let mut first = n - r;
-    while first > 0 && s[first - 1] <= tol {
+    while first > 0 && s[order[first - 1]] <= tol {
         first -= 1;
     }
     let d = n - first;
-    Ok(DMatrix::from_fn(n, d, |i, k| vt[(first + k, i)].conj()))
+    Ok(DMatrix::from_fn(n, d, |i, k| vt[(order[first + k], i)].conjugate()))
 }
 
-/// Starting eigenvectors: the normalized sum of the basis vectors for the first occurrence of a
-/// pole, basis vector k for its k-th repetition; `attempt > 0` mixes in fixed pseudo-random
-/// weights in case the plain start is singular.
-fn initial_vectors(items: &[PoleItem], bases: &[DMatrix<C64>], n: usize, attempt: usize) -> DMatrix<C64> {
-    let mut x = DMatrix::zeros(n, n);
+/// Starting eigenvectors, written into `x` (column-major X_r): the normalized sum of the basis
+/// vectors for the first occurrence of a pole, basis vector k for its k-th repetition;
+/// `attempt > 0` mixes in fixed pseudo-random weights in case the plain start is singular.
+fn initial_vectors(items: &[PoleItem], bases: &[Basis], n: usize, attempt: usize, x: &mut [f64]) {
     let mut j = 0;
     let mut state: u64 = 0x2545F4914F6CDD1D ^ (attempt as u64);
     let mut next = || {
@@ -366,158 +657,49 @@ fn initial_vectors(items: &[PoleItem], bases: &[DMatrix<C64>], n: usize, attempt
         (state >> 11) as f64 * (1.0 / (1u64 << 53) as f64) - 0.5
     };
     for (i, it) in items.iter().enumerate() {
-        let s = &bases[i];
         let occurrence = (0..i).filter(|&k| items[k] == *it).count();
-        let d = s.ncols();
-        let mut v = DVector::<C64>::zeros(n);
-        if attempt == 0 {
-            if occurrence == 0 {
-                for k in 0..d {
-                    v += s.column(k);
+        let d = bases[i].dim();
+        let weights: Vec<f64> = (0..d)
+            .map(|k| {
+                if attempt == 0 {
+                    if occurrence == 0 || k == occurrence % d {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                } else {
+                    next() + if k == occurrence % d { 1.0 } else { 0.0 }
                 }
-            } else {
-                v += s.column(occurrence % d);
-            }
-        } else {
-            for k in 0..d {
-                let w = next() + if k == occurrence % d { 1.0 } else { 0.0 };
-                v += s.column(k) * C64::new(w, 0.0);
-            }
-        }
-        let nrm = v.norm();
-        if nrm > 0.0 {
-            v /= C64::new(nrm, 0.0);
-        }
-        match it {
-            PoleItem::Real(_) => {
-                x.set_column(j, &v.map(|z| C64::new(z.re, 0.0)));
+            })
+            .collect();
+        match &bases[i] {
+            Basis::Real(s) => {
+                let col = &mut x[j * n..(j + 1) * n];
+                col.iter_mut().for_each(|v| *v = 0.0);
+                for (k, w) in weights.iter().enumerate() {
+                    axpy(*w, &s.as_slice()[k * n..(k + 1) * n], col);
+                }
+                let nrm = dot(col, col).sqrt();
+                if nrm > 0.0 {
+                    col.iter_mut().for_each(|v| *v /= nrm);
+                }
                 j += 1;
             }
-            PoleItem::Pair(_) => {
-                x.set_column(j, &v);
-                x.set_column(j + 1, &v.map(|z| z.conj()));
+            Basis::Pair { re, im } => {
+                let (cu, cv) = x[j * n..(j + 2) * n].split_at_mut(n);
+                cu.iter_mut().for_each(|v| *v = 0.0);
+                cv.iter_mut().for_each(|v| *v = 0.0);
+                for (k, w) in weights.iter().enumerate() {
+                    axpy(*w, &re.as_slice()[k * n..(k + 1) * n], cu);
+                    axpy(*w, &im.as_slice()[k * n..(k + 1) * n], cv);
+                }
+                let nrm = (dot(cu, cu) + dot(cv, cv)).sqrt();
+                if nrm > 0.0 {
+                    cu.iter_mut().for_each(|v| *v /= nrm);
+                    cv.iter_mut().for_each(|v| *v /= nrm);
+                }
                 j += 2;
             }
         }
     }
-    x
-}
-
-/// KNV0 step for a real pole at column j; returns `ln` of the determinant gain.
-fn update_real(x: &mut DMatrix<C64>, xinv: &mut DMatrix<C64>, s: &DMatrix<C64>, j: usize) -> f64 {
-    let n = x.nrows();
-    // y ⟂ all other columns: the conjugated row j of X⁻¹.
-    let y: DVector<C64> = DVector::from_fn(n, |i, _| xinv[(j, i)].conj());
-    let c = s.ad_mul(&y);
-    let cn = c.norm();
-    if !(cn > 1e-300) {
-        return 0.0;
-    }
-    let mut xn = s * c;
-    xn.apply(|z| z.im = 0.0);
-    let nrm = xn.norm();
-    if !(nrm > 0.0) {
-        return 0.0;
-    }
-    xn /= C64::new(nrm, 0.0);
-    let d = &xn - x.column(j);
-    let u = &*xinv * &d;
-    let denom = ONE + u[j];
-    if !(denom.norm() > 1e-12) || !(denom.norm() >= 1.0 - 1e-12) {
-        return 0.0;
-    }
-    let row: DVector<C64> = DVector::from_fn(n, |i, _| xinv[(j, i)]);
-    xinv.ger(-ONE / denom, &u, &row, ONE);
-    x.set_column(j, &xn);
-    denom.norm().ln()
-}
-
-/// Exact |det X| maximizer for the pair at columns j, j+1 (`x`, `x̄`); returns `ln` of the gain.
-fn update_pair(x: &mut DMatrix<C64>, xinv: &mut DMatrix<C64>, s: &DMatrix<C64>, j: usize) -> f64 {
-    let n = x.nrows();
-    let d = s.ncols();
-    // pᵀ = r_j S, qᵀ = r̄_j S; the gain is cᴴ (P Pᴴ − Q Qᴴ) c with P = p̄, Q = q̄.
-    let mut p = DVector::<C64>::zeros(d);
-    let mut q = DVector::<C64>::zeros(d);
-    for a in 0..d {
-        let mut sp = ZERO;
-        let mut sq = ZERO;
-        for i in 0..n {
-            let ri = xinv[(j, i)];
-            let sia = s[(i, a)];
-            sp += ri * sia;
-            sq += ri.conj() * sia;
-        }
-        p[a] = sp.conj();
-        q[a] = sq.conj();
-    }
-    let pn = p.norm();
-    if !(pn > 1e-300) {
-        return 0.0;
-    }
-    let e1 = &p / C64::new(pn, 0.0);
-    let proj = e1.dotc(&q);
-    let q_perp = &q - &e1 * proj;
-    let qpn = q_perp.norm();
-    // Coordinates of P and Q in the orthonormal pair (e1, e2).
-    let (c, gain) = if qpn <= 1e-14 * q.norm().max(pn) {
-        let g = pn * pn - proj.norm_sqr();
-        (e1.clone(), g)
-    } else {
-        let e2 = &q_perp / C64::new(qpn, 0.0);
-        let p_co = [C64::new(pn, 0.0), ZERO];
-        let q_co = [proj, C64::new(qpn, 0.0)];
-        let h = |a: usize, b: usize| p_co[a] * p_co[b].conj() - q_co[a] * q_co[b].conj();
-        let h11 = h(0, 0).re;
-        let h22 = h(1, 1).re;
-        let h12 = h(0, 1);
-        let mean = 0.5 * (h11 + h22);
-        let rad = (0.25 * (h11 - h22).powi(2) + h12.norm_sqr()).sqrt();
-        let mu = if (mean + rad).abs() >= (mean - rad).abs() { mean + rad } else { mean - rad };
-        let v1 = [h12, C64::new(mu - h11, 0.0)];
-        let v2 = [C64::new(mu - h22, 0.0), h12.conj()];
-        let n1 = (v1[0].norm_sqr() + v1[1].norm_sqr()).sqrt();
-        let n2 = (v2[0].norm_sqr() + v2[1].norm_sqr()).sqrt();
-        let (v, nv) = if n1 >= n2 { (v1, n1) } else { (v2, n2) };
-        if !(nv > 0.0) {
-            (e1.clone(), h11)
-        } else {
-            let c = &e1 * (v[0] / nv) + &e2 * (v[1] / nv);
-            (c, mu)
-        }
-    };
-    if !(gain.abs() >= 1.0 - 1e-12) || !gain.is_finite() {
-        return 0.0;
-    }
-    let mut xn = s * c;
-    let nrm = xn.norm();
-    if !(nrm > 0.0) {
-        return 0.0;
-    }
-    xn /= C64::new(nrm, 0.0);
-    let xc = xn.map(|z| z.conj());
-    // Woodbury update for the two changed columns.
-    let mut dm = DMatrix::<C64>::zeros(n, 2);
-    dm.set_column(0, &(&xn - x.column(j)));
-    dm.set_column(1, &(&xc - x.column(j + 1)));
-    let u = &*xinv * &dm;
-    let c11 = ONE + u[(j, 0)];
-    let c12 = u[(j, 1)];
-    let c21 = u[(j + 1, 0)];
-    let c22 = ONE + u[(j + 1, 1)];
-    let det = c11 * c22 - c12 * c21;
-    if !(det.norm() > 1e-12) {
-        return 0.0;
-    }
-    let inv = [[c22 / det, -c12 / det], [-c21 / det, c11 / det]];
-    let rj: DVector<C64> = DVector::from_fn(n, |i, _| xinv[(j, i)]);
-    let rk: DVector<C64> = DVector::from_fn(n, |i, _| xinv[(j + 1, i)]);
-    // X⁻¹ −= U C⁻¹ [r_j; r_k]
-    let w0 = u.column(0) * inv[0][0] + u.column(1) * inv[1][0];
-    let w1 = u.column(0) * inv[0][1] + u.column(1) * inv[1][1];
-    xinv.ger(-ONE, &w0, &rj, ONE);
-    xinv.ger(-ONE, &w1, &rk, ONE);
-    x.set_column(j, &xn);
-    x.set_column(j + 1, &xc);
-    det.norm().ln()
 }

@@ -1,0 +1,38 @@
+//! Writes the Panda observer-gain problem of the `linearize` bench (fingers locked, ZOH at 1 ms,
+//! joint-position outputs, 14 distinct real poles 0.80..0.93) as the dual placement problem
+//! `(Adᵀ, Cᵀ, poles)` in the JSON format of `luenberger`'s `place_cases` example, so that the
+//! placement can be timed and profiled on its own.
+//!
+//! Usage: `panda_observer_case OUT.json`
+
+use luenberger::discretize::{discretize, Method};
+use luenberger_robot::{linearize, load_urdf, LinearizeOptions, ModelOptions, Workspace};
+use nalgebra::{DMatrix, DVector};
+
+fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let out = std::env::args().nth(1).ok_or("usage: panda_observer_case OUT.json")?;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/robots/panda.urdf");
+    let text = std::fs::read_to_string(path)?;
+    let opts = ModelOptions {
+        joints: Some((1..=7).map(|i| format!("panda_joint{i}")).collect()),
+        ..ModelOptions::default()
+    };
+    let model = load_urdf(&text, &opts)?;
+    let mut ws = Workspace::new(&model);
+    let q = DVector::from_vec(vec![0.1, -0.6, 0.2, -2.2, 0.3, 1.6, 0.7]);
+    let n = model.dof();
+    let lin = linearize(&model, &mut ws, &q, &LinearizeOptions::default())?;
+    let d = discretize(&lin.system, 1e-3, Method::Zoh)?;
+    let poles: Vec<[f64; 2]> = (0..2 * n).map(|k| [0.80 + 0.01 * k as f64, 0.0]).collect();
+    let case = serde_json::json!([{
+        "a": rows(&d.a().transpose()),
+        "b": rows(&d.c().transpose()),
+        "poles": poles,
+    }]);
+    std::fs::write(&out, serde_json::to_string(&case)?)?;
+    Ok(())
+}
