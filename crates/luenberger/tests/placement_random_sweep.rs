@@ -86,9 +86,8 @@ fn random_sweep_n4_to_30_matches_or_beats_scipy_yt() {
     summarize("n = 4..30", &rows);
 }
 
-/// About a second per case at the test profile; run with `cargo test --release -- --ignored`.
+/// About 0.1 s per case at the test profile (2.3 s for the 20 cases on the shared machine).
 #[test]
-#[ignore]
 fn random_sweep_n50_to_100_matches_or_beats_scipy_yt() {
     let (_, large) = sweep_cases();
     let rows = run(&large, &load("random_sweep_scipy_yt_large.json"));

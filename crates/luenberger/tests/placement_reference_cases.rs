@@ -235,11 +235,12 @@ fn t1_7_convergence_bound_is_reported_not_an_error() {
     let a = m(4, 4, &[0.0, 7.0, 0.0, 0.0, 0.0, 0.0, 0.0, 7.0 / 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     let b = m(4, 2, &[0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]);
     let mut o = robust();
+    // Three sweeps: too few for either stopping test (the κ stall test needs 4 stale sweeps).
     o.relative_tolerance = 1e-16;
-    o.max_iterations = 42;
+    o.max_iterations = 3;
     let (k, rep) = place(&a, &b, &reals(&[-1.0, -2.0, -3.0, -4.0]), &o).unwrap();
-    assert_eq!(rep.iterations, 42);
-    assert!(rep.warnings.iter().any(|w| w.contains("not converged within 42")), "{:?}", rep.warnings);
+    assert_eq!(rep.iterations, 3);
+    assert!(rep.warnings.iter().any(|w| w.contains("not converged within 3")), "{:?}", rep.warnings);
     assert_poles(&(&a - &b * &k), &reals(&[-1.0, -2.0, -3.0, -4.0]), 1e-8, 1e-8);
 }
 
@@ -357,7 +358,8 @@ fn t4_2_mimo_paper_example() {
     let (_, rep) = place(&a, &b, &p, &PlaceOptions::default()).unwrap();
     // ControlSystems.jl prints cond(X) ≈ 39.4; scipy YT (defaults) gives 39.823 with unit
     // columns, and 39.854 when iterated to convergence (rtol 1e-10): maximal |det X| is not
-    // exactly minimal κ. We sit at the |det X| optimum.
+    // exactly minimal κ. We return the better (by κ₂) of the last iterate and the iterate of
+    // least κ_F seen on the way.
     assert!(rep.eigenvector_condition <= 39.823 * 1.001, "kappa {}", rep.eigenvector_condition);
 }
 

@@ -92,7 +92,9 @@ pub struct PlaceOptions {
     /// Bound on the sweeps of the Robust iteration (each sweep updates every eigenvector once).
     /// Hitting it is reported as a warning, not an error.
     pub max_iterations: usize,
-    /// The Robust iteration stops when a sweep increases `|det X|` by less than this fraction.
+    /// The Robust iteration stops when a sweep increases `|det X|` by less than this fraction, or
+    /// when the best Frobenius condition number `κ_F(X)` has not improved by more than this
+    /// fraction in 4 consecutive sweeps (see [`robust`]). The default 1e-3 is scipy's YT `rtol`.
     pub relative_tolerance: f64,
     /// Singular values of B at or below this are treated as zero when forming the basis of
     /// range(B). `None`: `max(n, m) · eps · σ_max(B)`.
@@ -116,7 +118,7 @@ impl Default for PlaceOptions {
         PlaceOptions {
             method: PlacementMethod::Auto,
             max_iterations: 30,
-            relative_tolerance: 1e-4,
+            relative_tolerance: 1e-3,
             rank_tolerance: None,
             controllability_tolerance: 1e-10,
             multiplicity_tolerance: 1e-8,

@@ -6,21 +6,38 @@
 //! invertible `X` with columns in the `S_j` gives a gain; the freedom is used to make `X` well
 //! conditioned. With unit columns, `κ₂(X)` is small when `|det X|` is large (Hadamard), so every
 //! update replaces one eigenvector — or a conjugate pair — by the admissible unit vector that
-//! maximizes `|det X|` with the other columns fixed. Each update can only increase `|det X|`,
-//! so the iteration is monotone; it stops when a full sweep gains less than the relative
-//! tolerance, or at the sweep bound (reported).
+//! maximizes `|det X|` with the other columns fixed (or, while over-relaxing, a step past that
+//! maximizer that still increases `|det X|`), so the iteration is monotone in `|det X|`.
+//!
+//! `|det X|` is only a proxy for `κ(X)`, and late sweeps that still raise it can make `κ` worse.
+//! After every sweep `X_r⁻¹` is recomputed anyway, so the Frobenius condition number
+//! `κ_F(X) = ‖X‖_F ‖X⁻¹‖_F = √n ‖X⁻¹‖_F` (unit columns; `κ₂ ≤ κ_F ≤ n κ₂`) costs O(n²); the
+//! iterate with the smallest `κ_F` is the one returned. Stopping rule, whichever comes first:
+//! * a plain sweep raises `|det X|` by less than the relative tolerance (converged);
+//! * the best `κ_F` has not improved by more than the relative tolerance in 4 consecutive sweeps
+//!   (converged: the conditioning has stalled);
+//! * the sweep bound (reported as a warning with the gain of the last sweep).
+//!
+//! Over-relaxation: the cyclic coordinate ascent converges linearly and slowly once the columns
+//! interact strongly (n ≳ 30). Each column step therefore moves to `(1 + ω) x* − ω x_old`
+//! (normalized; for a pair the phase of `x*` is first aligned with `x_old`), `ω = 0.8`, whenever
+//! that still increases `|det X|`; the fixed points are unchanged (`x* = x_old`). When an
+//! over-relaxed sweep gains less than the tolerance, the remaining sweeps are plain ones.
 //!
 //! Implementation notes (why it is fast):
+//! * Everything runs in real arithmetic on `X_r = [.., x_j, .., Re x_k, Im x_k, ..]` (one real
+//!   column per real pole, two per conjugate pair): `[x, x̄] = [Re x, Im x] [[1, 1], [i, −i]]`, so
+//!   `|det X| = 2^(pairs) |det X_r|`, and only d-dimensional coefficient vectors are complex.
 //! * `U₁ᵀ A U₁` is reduced once to Hessenberg form `H`; each `S_j` then comes from a Hessenberg
-//!   solve `(H − λ_j I) W = −F` (O(n² r)) and a thin QR, instead of an SVD per pole. A pole where
-//!   that solve is singular (an uncontrollable mode, or a zero of the subsystem) falls back to an
-//!   SVD null space.
-//! * The row of `X⁻¹` orthogonal to the other columns is maintained by Sherman–Morrison (rank 1,
-//!   real pole) and Woodbury (rank 2, pair) updates, O(n²) per update, with `X⁻¹` recomputed by LU
-//!   once per sweep to stop drift.
-//! * For a pair `x, x̄` the determinant ratio is the Hermitian form
-//!   `cᴴ (p̄ pᵀ − q̄ qᵀ) c` of the basis coordinates `c` (`pᵀ = r_j S`, `qᵀ = r̄_j S`, `r_j` row j of
-//!   `X⁻¹`): its extreme eigenvector, from a 2x2 problem, is the exact maximizer.
+//!   solve `(H − λ_j I) W = −F` (O(n² r), real for real poles) and a thin QR, instead of an SVD per
+//!   pole. A pole where that solve is singular (an uncontrollable mode, or a zero of the
+//!   subsystem) falls back to an SVD null space.
+//! * `Y = X_r⁻¹` is kept transposed (row k of `Y` contiguous) and updated by Sherman–Morrison (real
+//!   pole) and a rank-2 Woodbury step (pair), O(n²) per column with no allocation; it is
+//!   recomputed by LU once per sweep to stop drift.
+//! * For a pair, with rows `a, b` of `Y` and `x = S c`, the determinant ratio is the Hermitian
+//!   form `cᴴ H c`, `H = (f gᴴ − g fᴴ) / 2i`, `f = conj(Sᵀ a)`, `g = conj(Sᵀ b)`: its extreme
+//!   eigenvector, from a 2x2 problem in span(f, g), is the exact maximizer.
 //!
 //! The gain is computed without forming `X⁻¹`: with the real eigenvector basis `X_r` and real
 //! block-diagonal `Λ_r`, `K X_r = V_r Σ_r⁻¹ U_rᵀ (A X_r − X_r Λ_r)` is solved by LU.
@@ -44,6 +61,13 @@ type C64 = Complex<f64>;
 
 const ZERO: C64 = Complex { re: 0.0, im: 0.0 };
 const ONE: C64 = Complex { re: 1.0, im: 0.0 };
+/// Over-relaxation factor ω of the column steps (see the module docs). Chosen on the random
+/// sweeps of `tests/placement_random_sweep.rs`: ω = 0.8 reaches the κ(X) of 20–30 plain sweeps
+/// in about 10 (n ≤ 30) and beats scipy's YT median at n = 50..100 within 30 sweeps.
+const OVER_RELAXATION: f64 = 0.8;
+/// The iteration also stops after this many consecutive sweeps in which the best `κ_F(X)` did not
+/// improve by more than the relative tolerance (see the module docs).
+const KAPPA_PATIENCE: usize = 4;
 
 /// Robust placement; `basis` describes range(B). See the module docs.
 pub(crate) fn place_robust(
@@ -119,6 +143,13 @@ pub(crate) fn place_robust(
         }
     }
 
+    // Update units: (first column, item).
+    let mut units: Vec<(usize, usize)> = Vec::with_capacity(items.len());
+    let mut col = 0;
+    for (i, it) in items.iter().enumerate() {
+        units.push((col, i));
+        col += if matches!(it, PoleItem::Pair(_)) { 2 } else { 1 };
+    }
     let mut ws = Workspace::new(n, bases.iter().map(Basis::dim).max().unwrap_or(1));
     let mut attempt = 0;
     loop {
@@ -133,40 +164,62 @@ pub(crate) fn place_robust(
     }
 
     let free = bases.iter().any(|s| s.dim() > 1);
+    let mut stale = 0;
+    let mut kappa_stalled = false;
+    let pair_col: Vec<bool> = (0..n).map(|j| matches!(items[cols[j]], PoleItem::Pair(_))).collect();
+    let mut best = Best { x: ws.x.clone(), frob: f64::INFINITY };
+    if free {
+        best.offer(&ws, &pair_col);
+    }
     let mut iterations = 0;
     let mut converged = !free;
     let mut last_gain = 0.0;
     let mut warnings = Vec::new();
     if free {
         for sweep in 0..options.max_iterations {
-            if sweep > 0 && !ws.refresh_inverse() {
-                // Refresh X⁻¹ so rounding in the rank-one updates cannot accumulate.
-                return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 });
+            // Refresh X⁻¹ so rounding in the rank-one updates cannot accumulate: when the
+            // admissible subspaces are close to each other (A near identity, as a discretized
+            // model is) X starts ill-conditioned and the updated inverse drifts within a sweep.
+            if sweep > 0 {
+                if !ws.refresh_inverse() {
+                    return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 });
+                }
+                let before = best.frob;
+                best.offer(&ws, &pair_col);
+                // κ_F² relative improvement of this sweep.
+                if best.frob < before * (1.0 - 2.0 * options.relative_tolerance) {
+                    stale = 0;
+                } else {
+                    stale += 1;
+                }
+                if stale >= KAPPA_PATIENCE {
+                    kappa_stalled = true;
+                    break;
+                }
             }
             iterations += 1;
             let mut log_gain = 0.0;
-            let mut j = 0;
-            while j < n {
-                let item = cols[j];
+            for &(j, item) in &units {
                 match &bases[item] {
-                    Basis::Real(s) => {
-                        log_gain += ws.update_real(s, j);
-                        j += 1;
-                    }
-                    Basis::Pair { re, im } => {
-                        log_gain += ws.update_pair(re, im, j);
-                        j += 2;
-                    }
+                    Basis::Real(s) => log_gain += ws.update_real(s, j),
+                    Basis::Pair { re, im } => log_gain += ws.update_pair(re, im, j),
                 }
             }
             last_gain = log_gain.exp_m1();
-            if last_gain < options.relative_tolerance {
+            if ws.omega == 0.0 && last_gain < options.relative_tolerance {
                 converged = true;
                 break;
             }
+            if ws.omega > 0.0 && last_gain < options.relative_tolerance {
+                // Over-relaxed sweeps have stalled: finish with plain sweeps, whose stopping
+                // point is a true stationary point of the coordinate ascent.
+                ws.omega = 0.0;
+            }
         }
     }
-    if !converged {
+    // The final iterate, and the κ_F-best one if that is another: the report's κ₂ decides.
+    let best_is_final = !free || (ws.refresh_inverse() && best.offer(&ws, &pair_col));
+    if !converged && !kappa_stalled {
         warnings.push(format!(
             "robust iteration not converged within {} sweeps: the last sweep still increased |det X| by {:.1e} (relative tolerance {:.1e})",
             options.max_iterations, last_gain, options.relative_tolerance
@@ -174,22 +227,29 @@ pub(crate) fn place_robust(
     }
 
     // Back to original coordinates; real basis and block-diagonal Λ_r.
-    let xh = DMatrix::from_column_slice(n, n, &ws.x);
-    let xr = &t * &xh;
-    let mut scaled = xr.clone();
-    let mut j = 0;
-    while j < n {
-        match items[cols[j]] {
-            PoleItem::Real(_) => j += 1,
-            PoleItem::Pair(_) => {
+    let to_original = |xh: &[f64]| {
+        let xr = &t * DMatrix::from_column_slice(n, n, xh);
+        let mut scaled = xr.clone();
+        for (j, &pair) in pair_col.iter().enumerate() {
+            if pair {
                 // Unit complex column x = u + i v ↔ real columns √2 (u, v) for κ.
-                for jj in [j, j + 1] {
-                    scaled.column_mut(jj).scale_mut(std::f64::consts::SQRT_2);
-                }
-                j += 2;
+                scaled.column_mut(j).scale_mut(std::f64::consts::SQRT_2);
             }
         }
-    }
+        let kappa = condition_real(&scaled);
+        (xr, kappa)
+    };
+    let (xr, kappa) = if best_is_final {
+        to_original(&ws.x)
+    } else {
+        let last = to_original(&ws.x);
+        let kept = to_original(&best.x);
+        if kept.1 < last.1 {
+            kept
+        } else {
+            last
+        }
+    };
     let rhs = &basis.v_sinv * (basis.u_r.transpose() * (a * &xr - &xr * &lambda_r));
     let kt = xr
         .transpose()
@@ -199,7 +259,6 @@ pub(crate) fn place_robust(
     if kt.iter().any(|v| !v.is_finite()) {
         return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 });
     }
-    let kappa = condition_real(&scaled);
     Ok(MethodOutcome {
         gain: kt.transpose(),
         eigenvector_condition: Some(kappa),
@@ -207,6 +266,34 @@ pub(crate) fn place_robust(
         warnings,
         kept: Vec::new(),
     })
+}
+
+/// The iterate with the smallest `‖X⁻¹‖_F` seen (unit columns, so `κ_F(X) = √n ‖X⁻¹‖_F`).
+struct Best {
+    x: Vec<f64>,
+    frob: f64,
+}
+
+impl Best {
+    /// `ws.yt` must be the inverse of `ws.x`. For a pair, the rows of `X⁻¹` are
+    /// `(a ∓ i b) / 2` from rows `a, b` of `X_r⁻¹`, so they weigh 1/2 in `‖X⁻¹‖_F²`.
+    /// Returns whether it was taken.
+    fn offer(&mut self, ws: &Workspace, pair_col: &[bool]) -> bool {
+        let n = ws.n;
+        let mut f = 0.0;
+        for k in 0..n {
+            let col = &ws.yt[k * n..(k + 1) * n];
+            let w = if pair_col[k] { 0.5 } else { 1.0 };
+            f += w * dot(col, col);
+        }
+        if f < self.frob {
+            self.frob = f;
+            self.x.copy_from_slice(&ws.x);
+            true
+        } else {
+            false
+        }
+    }
 }
 
 /// Orthonormal basis of an admissible subspace.
@@ -233,14 +320,18 @@ impl Basis {
 /// `[x, x̄] = [u, v] [[1, 1], [i, −i]]`, `|det X| = 2^(pairs) |det X_r|` and the |det X| ascent
 /// runs on `X_r` without any complex n x n arithmetic.
 struct Workspace {
+    omega: f64,
     n: usize,
     x: Vec<f64>,
     yt: Vec<f64>,
+    lu: Vec<f64>,
+    piv: Vec<usize>,
     row_a: Vec<f64>,
     row_b: Vec<f64>,
     du: Vec<f64>,
     dv: Vec<f64>,
     c: Vec<C64>,
+    t: Vec<C64>,
     p: Vec<C64>,
     q: Vec<C64>,
 }
@@ -272,30 +363,93 @@ fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
 impl Workspace {
     fn new(n: usize, d: usize) -> Self {
         Workspace {
+            omega: OVER_RELAXATION,
             n,
             x: vec![0.0; n * n],
             yt: vec![0.0; n * n],
+            lu: vec![0.0; n * n],
+            piv: vec![0; n],
             row_a: vec![0.0; n],
             row_b: vec![0.0; n],
             du: vec![0.0; n],
             dv: vec![0.0; n],
             c: vec![ZERO; d],
+            t: vec![ZERO; d],
             p: vec![ZERO; d],
             q: vec![ZERO; d],
         }
     }
 
-    /// `yt = (X_rᵀ)⁻¹`; false when X_r is singular to working precision.
+    /// `yt = (X_rᵀ)⁻¹` by LU with partial pivoting on contiguous columns; false when X_r is
+    /// singular to working precision.
     fn refresh_inverse(&mut self) -> bool {
         let n = self.n;
-        let xt = DMatrix::from_fn(n, n, |i, j| self.x[i * n + j]);
-        match xt.lu().try_inverse() {
-            Some(inv) if inv.iter().all(|v| v.is_finite()) => {
-                self.yt.copy_from_slice(inv.as_slice());
-                true
+        let m = &mut self.lu;
+        for i in 0..n {
+            for j in 0..n {
+                m[j * n + i] = self.x[i * n + j];
             }
-            _ => false,
         }
+        for k in 0..n {
+            let col = &m[k * n..(k + 1) * n];
+            let mut p = k;
+            for i in k + 1..n {
+                if col[i].abs() > col[p].abs() {
+                    p = i;
+                }
+            }
+            let piv = col[p];
+            if !(piv != 0.0) || !piv.is_finite() {
+                return false;
+            }
+            self.piv[k] = p;
+            if p != k {
+                for j in 0..n {
+                    m.swap(j * n + k, j * n + p);
+                }
+            }
+            for i in k + 1..n {
+                m[k * n + i] /= piv;
+            }
+            let (left, right) = m.split_at_mut((k + 1) * n);
+            let lk = &left[k * n..];
+            for j in 0..n - k - 1 {
+                let cj = &mut right[j * n..(j + 1) * n];
+                let f = cj[k];
+                if f != 0.0 {
+                    for i in k + 1..n {
+                        cj[i] -= f * lk[i];
+                    }
+                }
+            }
+        }
+        let out = &mut self.yt;
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for c in 0..n {
+            let oc = &mut out[c * n..(c + 1) * n];
+            oc[c] = 1.0;
+            for k in 0..n {
+                oc.swap(k, self.piv[k]);
+            }
+            for k in 0..n {
+                let v = oc[k];
+                if v != 0.0 {
+                    let lk = &m[k * n..(k + 1) * n];
+                    for i in k + 1..n {
+                        oc[i] -= v * lk[i];
+                    }
+                }
+            }
+            for k in (0..n).rev() {
+                let uk = &m[k * n..(k + 1) * n];
+                let v = oc[k] / uk[k];
+                oc[k] = v;
+                for i in 0..k {
+                    oc[i] -= v * uk[i];
+                }
+            }
+        }
+        out.iter().all(|v| v.is_finite())
     }
 
     /// Sherman–Morrison after column j of X_r changed by `du` (kept in `self.du`); `den` is
@@ -340,11 +494,24 @@ impl Workspace {
         for k in 0..d {
             axpy(self.c[k].re / cn, &sl[k * n..(k + 1) * n], &mut self.du);
         }
+        let col = &mut self.x[j * n..(j + 1) * n];
+        if self.omega > 0.0 {
+            // Over-relaxation: go past the column optimum x* along x* − x_old, as long as
+            // |det X| still grows (y·x_old = 1, y·x* = ‖Sᵀ y‖).
+            let w = self.omega;
+            for i in 0..n {
+                self.dv[i] = (1.0 + w) * self.du[i] - w * col[i];
+            }
+            let nt = dot(&self.dv, &self.dv).sqrt();
+            let g = ((1.0 + w) * cn - w) / nt;
+            if g > 1.0 + 4.0 * f64::EPSILON && nt.is_finite() {
+                std::mem::swap(&mut self.du, &mut self.dv);
+            }
+        }
         let nrm = dot(&self.du, &self.du).sqrt();
         if !(nrm > 0.0) {
             return 0.0;
         }
-        let col = &mut self.x[j * n..(j + 1) * n];
         for i in 0..n {
             let new = self.du[i] / nrm;
             self.du[i] = new - col[i];
@@ -360,6 +527,47 @@ impl Workspace {
         }
         self.rank_one(j, den);
         den.abs().ln()
+    }
+
+    /// Over-relaxation of a pair step: `c ← normalize((1 + ω) c* − ω c_old)` with the phase of
+    /// `c*` aligned to the current coordinates `c_old = Sᴴ x_old`, kept only if the determinant
+    /// ratio `Im(conj(a·x) b·x)` still exceeds 1 (the current column gives exactly 1).
+    fn over_relax_pair(&mut self, sr: &[f64], si: &[f64], j: usize) {
+        let n = self.n;
+        let d = self.c.len().min(sr.len() / n.max(1));
+        let (u, v) = (&self.x[j * n..(j + 1) * n], &self.x[(j + 1) * n..(j + 2) * n]);
+        let mut z = ZERO;
+        for k in 0..d {
+            let (cr, ci) = (&sr[k * n..(k + 1) * n], &si[k * n..(k + 1) * n]);
+            let old = C64::new(dot(cr, u) + dot(ci, v), dot(cr, v) - dot(ci, u));
+            self.t[k] = old;
+            z += old.conj() * self.c[k];
+        }
+        let zn = z.norm();
+        if !(zn > 0.0) {
+            return;
+        }
+        let phase = z.conj() / zn;
+        let w = self.omega;
+        let mut nt2 = 0.0;
+        for k in 0..d {
+            let t = self.c[k] * phase * (1.0 + w) - self.t[k] * w;
+            self.t[k] = t;
+            nt2 += t.norm_sqr();
+        }
+        let nt = nt2.sqrt();
+        if !(nt > 0.0) || !nt.is_finite() {
+            return;
+        }
+        let (mut ax, mut bx) = (ZERO, ZERO);
+        for k in 0..d {
+            self.t[k] /= nt;
+            ax += self.p[k].conj() * self.t[k];
+            bx += self.q[k].conj() * self.t[k];
+        }
+        if (ax.conj() * bx).im > 1.0 + 4.0 * f64::EPSILON {
+            self.c[..d].copy_from_slice(&self.t[..d]);
+        }
     }
 
     /// Exact |det X| maximizer for the pair at columns j, j+1 (`u`, `v` with `x = u + i v`).
@@ -414,6 +622,9 @@ impl Workspace {
             let e1 = self.p[k] / nf;
             let e2 = if v2 == ZERO { ZERO } else { (self.q[k] - e1 * g1) / g2 };
             self.c[k] = v1 * e1 + v2 * e2;
+        }
+        if self.omega > 0.0 && mu > 0.0 {
+            self.over_relax_pair(sr, si, j);
         }
         // x = S c: u = S_re c_re − S_im c_im, v = S_re c_im + S_im c_re.
         self.du.iter_mut().for_each(|v| *v = 0.0);
