@@ -86,7 +86,12 @@ pub struct PlacementReport {
     pub requested: Vec<Complex<f64>>,
     /// Eigenvalues of the closed loop, matched pairwise to `requested` (same index).
     pub achieved: Vec<Complex<f64>>,
-    /// Largest `|achieved − requested| / max(1, |requested|)` over the matched pairs.
+    /// Largest `|achieved − requested| / max(1, |requested|)` over the matched pairs; for a
+    /// cluster of k ≥ 2 requested poles that coincide (within the multiplicity tolerance), the
+    /// relative error of the coefficients of the cluster's monic polynomial `∏ (z − λ_i)` instead:
+    /// `max_j |c_j(achieved) − c_j(requested)| / (C(k, j) max(1, |λ̄|)^j)`. The eigenvalues of a
+    /// Jordan block are only computable to about `eps^(1/k)`, its characteristic polynomial to
+    /// working precision.
     pub max_relative_pole_error: f64,
     /// Condition number κ₂(X) of the closed-loop eigenvector matrix (robustness; 1 is ideal).
     pub eigenvector_condition: f64,

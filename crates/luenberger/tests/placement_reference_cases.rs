@@ -609,3 +609,25 @@ fn t7_5_discrete_double_integrator() {
     // MATLAB: K = [0.0808, 0.3996] (exact for these poles); the R package's sign-flipped answer is wrong.
     assert_gain(&k, &[0.0808, 0.3996], 1e-12);
 }
+
+// ---- Repeated poles: the error of a cluster is measured on its polynomial ----
+
+#[test]
+fn repeated_poles_report_the_cluster_polynomial_error() {
+    // Double integrator, one input, [-2, -2]: the closed loop is a 2x2 Jordan block, whose
+    // computed eigenvalues are off by ~sqrt(eps); the cluster polynomial (z + 2)^2 is exact.
+    let a = m(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+    let b = m(2, 1, &[0.0, 1.0]);
+    let p = reals(&[-2.0, -2.0]);
+    let (k, rep) = place(&a, &b, &p, &PlaceOptions::default()).unwrap();
+    assert!((k[(0, 0)] - 4.0).abs() < 1e-12 && (k[(0, 1)] - 4.0).abs() < 1e-12, "{k}");
+    assert!(rep.max_relative_pole_error < 1e-14, "{}", rep.max_relative_pole_error);
+    assert!(!rep.warnings.iter().any(|w| w.contains("pole error")), "{:?}", rep.warnings);
+    // The defective closed loop is still named, with what it means.
+    assert!(rep.warnings.iter().any(|w| w.contains("Jordan block")), "{:?}", rep.warnings);
+    // A triple pole on a triple integrator (z + 1)^3.
+    let a3 = m(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+    let b3 = m(3, 1, &[0.0, 0.0, 1.0]);
+    let (_, rep) = place(&a3, &b3, &reals(&[-1.0, -1.0, -1.0]), &PlaceOptions::default()).unwrap();
+    assert!(rep.max_relative_pole_error < 1e-13, "{}", rep.max_relative_pole_error);
+}

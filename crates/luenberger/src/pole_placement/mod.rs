@@ -477,7 +477,7 @@ pub fn place(
         }
         Err(e) => return Err(e),
     };
-    let report = build_report(a, b, poles, method, outcome.clone_meta(), &outcome.gain, options)?;
+    let report = build_report(a, b, basis.rank, poles, method, outcome.clone_meta(), &outcome.gain, options)?;
     if report.max_relative_pole_error > 1e-6 {
         // A missed pole is most often an uncontrollable mode; name it if so.
         check_uncontrollable(a, b, poles, options)?;
@@ -503,9 +503,11 @@ impl MethodOutcome {
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn build_report(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
+    rank: usize,
     poles: &[Complex<f64>],
     method: PlacementMethod,
     meta: Meta,
@@ -519,8 +521,7 @@ fn build_report(
     targets.extend(meta.kept.iter().copied());
     let order = assignment::match_poles(&targets, &eig);
     let achieved: Vec<Complex<f64>> = (0..poles.len()).map(|i| eig[order[i]]).collect();
-    let max_err =
-        poles.iter().zip(&achieved).map(|(p, q)| (p - q).norm() / p.norm().max(1.0)).fold(0.0, f64::max);
+    let max_err = pole_error(poles, &achieved, options.multiplicity_tolerance);
     let kappa = match meta.eigenvector_condition {
         Some(k) => k,
         None => eigenvectors::eigenvector_condition(&a_cl)?,
@@ -539,7 +540,15 @@ fn build_report(
             options.pole_tolerance
         ));
     }
-    if !(kappa <= options.condition_warning) {
+    let (pole, mult) = max_multiplicity(&canonical_poles(poles)?, options.multiplicity_tolerance);
+    if mult > rank && !(kappa <= options.condition_warning) {
+        // Unavoidable: m independent inputs give at most m independent eigenvectors per pole.
+        warnings.push(format!(
+            "pole {} is requested {mult} times with rank(B) = {rank}: the closed loop has a Jordan block there, so X has no full set of eigenvectors (kappa(X) = {kappa:.3e}); a perturbation of size d moves those poles by about d^(1/{})",
+            format_pole(pole),
+            mult - rank + 1
+        ));
+    } else if !(kappa <= options.condition_warning) {
         warnings.push(format!(
             "ill-conditioned eigenvector matrix: kappa(X) = {kappa:.3e} > {:.1e}; poles are sensitive to perturbations",
             options.condition_warning
@@ -555,6 +564,62 @@ fn build_report(
         method,
         warnings,
     })
+}
+
+/// The report's pole error. A requested pole that occurs once: `|μ − λ| / max(1, |λ|)` against
+/// its matched eigenvalue μ. A cluster of k requested poles that coincide within the
+/// multiplicity tolerance: the eigenvalues of a (possibly defective) k-fold cluster are only
+/// determined to about `eps^(1/k)`, but their symmetric functions are well conditioned, so the
+/// error is that of the coefficients of the cluster's monic polynomial,
+/// `max_j |c_j(μ) − c_j(λ)| / (C(k, j) · max(1, |λ̄|)^j)`, with `∏ (z − λ_i) = Σ c_j z^(k−j)`
+/// (λ̄ the cluster mean, C the binomial coefficient); for k = 1 it is the single-pole error.
+pub(crate) fn pole_error(requested: &[Complex<f64>], achieved: &[Complex<f64>], tol: f64) -> f64 {
+    let mut used = vec![false; requested.len()];
+    let mut worst = 0.0_f64;
+    for i in 0..requested.len() {
+        if used[i] {
+            continue;
+        }
+        let p = requested[i];
+        let members: Vec<usize> = (i..requested.len())
+            .filter(|&j| !used[j] && (requested[j] - p).norm() <= tol * p.norm().max(1.0))
+            .collect();
+        for &j in &members {
+            used[j] = true;
+        }
+        let err = if members.len() == 1 {
+            (achieved[i] - p).norm() / p.norm().max(1.0)
+        } else {
+            let req: Vec<Complex<f64>> = members.iter().map(|&j| requested[j]).collect();
+            let ach: Vec<Complex<f64>> = members.iter().map(|&j| achieved[j]).collect();
+            let k = req.len();
+            let mean = req.iter().sum::<Complex<f64>>() / k as f64;
+            let s = mean.norm().max(1.0);
+            let (cr, ca) = (monic_coefficients(&req), monic_coefficients(&ach));
+            let mut e = 0.0_f64;
+            let mut binom = 1.0;
+            for j in 1..=k {
+                binom = binom * (k + 1 - j) as f64 / j as f64;
+                e = e.max((cr[j] - ca[j]).norm() / (binom * s.powi(j as i32)));
+            }
+            e
+        };
+        worst = worst.max(if err.is_nan() { f64::INFINITY } else { err });
+    }
+    worst
+}
+
+/// Coefficients `c_0 = 1, c_1, …, c_k` of `∏ (z − r_i) = Σ c_j z^(k−j)`.
+fn monic_coefficients(roots: &[Complex<f64>]) -> Vec<Complex<f64>> {
+    let mut c = vec![Complex::new(0.0, 0.0); roots.len() + 1];
+    c[0] = Complex::new(1.0, 0.0);
+    for (i, r) in roots.iter().enumerate() {
+        for j in (1..=i + 1).rev() {
+            let prev = c[j - 1];
+            c[j] -= r * prev;
+        }
+    }
+    c
 }
 
 pub(crate) fn format_poles(p: &[Complex<f64>]) -> String {
@@ -616,6 +681,24 @@ mod tests {
         assert_eq!("Robust".parse::<PlacementMethod>().unwrap(), PlacementMethod::Robust);
         assert_eq!("varga".parse::<PlacementMethod>().unwrap(), PlacementMethod::Schur);
         assert!(matches!("knv9".parse::<PlacementMethod>(), Err(Error::UnknownMethod { .. })));
+    }
+
+    #[test]
+    fn cluster_error_is_the_polynomial_error() {
+        let c = |re: f64, im: f64| Complex::new(re, im);
+        // A Jordan-block-like split ±1e-8 around -2: eigenvalues off by 1e-8, polynomial by 1e-16.
+        let req = [c(-2.0, 0.0), c(-2.0, 0.0), c(-5.0, 0.0)];
+        let ach = [c(-2.0 + 1e-8, 0.0), c(-2.0 - 1e-8, 0.0), c(-5.0, 0.0)];
+        assert!(pole_error(&req, &ach, 1e-8) < 1e-15);
+        // A split as a complex pair is the same cluster polynomial up to the sign of d².
+        let ach = [c(-2.0, 1e-8), c(-2.0, -1e-8), c(-5.0, 0.0)];
+        assert!(pole_error(&req, &ach, 1e-8) < 1e-15);
+        // A wrong cluster, (z + 2)(z + 2.1) against (z + 2)²: c₂ = 4.2 vs 4 → 0.2 / 2² (c₁: 0.1 / (2·2)).
+        let ach = [c(-2.0, 0.0), c(-2.1, 0.0), c(-5.0, 0.0)];
+        assert!((pole_error(&req, &ach, 1e-8) - 0.05).abs() < 1e-12);
+        // A single pole keeps the plain relative error.
+        let ach = [c(-2.0, 0.0), c(-2.0, 0.0), c(-5.5, 0.0)];
+        assert!((pole_error(&req, &ach, 1e-8) - 0.1).abs() < 1e-12);
     }
 
     #[test]
