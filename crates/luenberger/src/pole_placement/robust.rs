@@ -180,8 +180,9 @@ pub(crate) fn place_robust(
             // Refresh X⁻¹ so rounding in the rank-one updates cannot accumulate: when the
             // admissible subspaces are close to each other (A near identity, as a discretized
             // model is) X starts ill-conditioned and the updated inverse drifts within a sweep.
+            // Where the measured drift is negligible the refresh interval doubles (up to 8).
             if sweep > 0 {
-                if !ws.refresh_inverse() {
+                if !ws.maybe_refresh() {
                     return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 });
                 }
                 let before = best.frob;
@@ -326,6 +327,9 @@ struct Workspace {
     yt: Vec<f64>,
     lu: Vec<f64>,
     piv: Vec<usize>,
+    old: Vec<f64>,
+    interval: usize,
+    until_refresh: usize,
     row_a: Vec<f64>,
     row_b: Vec<f64>,
     du: Vec<f64>,
@@ -369,6 +373,9 @@ impl Workspace {
             yt: vec![0.0; n * n],
             lu: vec![0.0; n * n],
             piv: vec![0; n],
+            old: vec![0.0; n * n],
+            interval: 1,
+            until_refresh: 0,
             row_a: vec![0.0; n],
             row_b: vec![0.0; n],
             du: vec![0.0; n],
@@ -378,6 +385,24 @@ impl Workspace {
             p: vec![ZERO; d],
             q: vec![ZERO; d],
         }
+    }
+
+    /// Refreshes `yt` when due; the drift of the updated inverse against the recomputed one
+    /// sets the next interval. False when X_r is singular.
+    fn maybe_refresh(&mut self) -> bool {
+        if self.until_refresh > 0 {
+            self.until_refresh -= 1;
+            return true;
+        }
+        self.old.copy_from_slice(&self.yt);
+        if !self.refresh_inverse() {
+            return false;
+        }
+        let scale = self.yt.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let drift = self.old.iter().zip(&self.yt).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        self.interval = if drift <= 1e-10 * scale { (2 * self.interval).min(8) } else { 1 };
+        self.until_refresh = self.interval - 1;
+        true
     }
 
     /// `yt = (X_rᵀ)⁻¹` by LU with partial pivoting on contiguous columns; false when X_r is
@@ -412,40 +437,35 @@ impl Workspace {
                 m[k * n + i] /= piv;
             }
             let (left, right) = m.split_at_mut((k + 1) * n);
-            let lk = &left[k * n..];
-            for j in 0..n - k - 1 {
-                let cj = &mut right[j * n..(j + 1) * n];
+            let lk = &left[k * n + k + 1..(k + 1) * n];
+            for cj in right.chunks_exact_mut(n) {
                 let f = cj[k];
                 if f != 0.0 {
-                    for i in k + 1..n {
-                        cj[i] -= f * lk[i];
-                    }
+                    axpy(-f, lk, &mut cj[k + 1..]);
                 }
             }
         }
         let out = &mut self.yt;
         out.iter_mut().for_each(|v| *v = 0.0);
-        for c in 0..n {
-            let oc = &mut out[c * n..(c + 1) * n];
+        for (c, oc) in out.chunks_exact_mut(n).enumerate() {
             oc[c] = 1.0;
             for k in 0..n {
                 oc.swap(k, self.piv[k]);
             }
-            for k in 0..n {
+            // The permuted unit vector is zero above its single 1: start the forward solve there.
+            let first = oc.iter().position(|&v| v != 0.0).unwrap_or(n);
+            for k in first..n {
                 let v = oc[k];
                 if v != 0.0 {
-                    let lk = &m[k * n..(k + 1) * n];
-                    for i in k + 1..n {
-                        oc[i] -= v * lk[i];
-                    }
+                    axpy(-v, &m[k * n + k + 1..(k + 1) * n], &mut oc[k + 1..]);
                 }
             }
             for k in (0..n).rev() {
                 let uk = &m[k * n..(k + 1) * n];
                 let v = oc[k] / uk[k];
                 oc[k] = v;
-                for i in 0..k {
-                    oc[i] -= v * uk[i];
+                if v != 0.0 {
+                    axpy(-v, &uk[..k], &mut oc[..k]);
                 }
             }
         }
