@@ -29,7 +29,8 @@
 //!   column per real pole, two per conjugate pair): `[x, x̄] = [Re x, Im x] [[1, 1], [i, −i]]`, so
 //!   `|det X| = 2^(pairs) |det X_r|`, and only d-dimensional coefficient vectors are complex.
 //! * `U₁ᵀ A U₁` is reduced once to Hessenberg form `H`; each `S_j` then comes from a Hessenberg
-//!   solve `(H − λ_j I) W = −F` (O(n² r), real for real poles) and a thin QR, instead of an SVD per
+//!   solve `(H − λ_j I) W = −F` (O(n² r), real for real poles) and a Cholesky QR of `[W; I]`
+//!   (Gram–Schmidt twice if that is ill-conditioned), instead of an SVD per
 //!   pole. A pole where that solve is singular (an uncontrollable mode, or a zero of the
 //!   subsystem) falls back to an SVD null space.
 //! * `Y = X_r⁻¹` is kept transposed (row k of `Y` contiguous) and updated by Sherman–Morrison (real
@@ -754,7 +755,7 @@ fn admissible_basis(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: C64) -> Result<D
         }
         None => null_space_svd(h, f, lambda)?,
     };
-    Ok(spanning.qr().q())
+    Ok(orthonormalize(spanning))
 }
 
 /// [`admissible_basis`] for a real pole, in real arithmetic (the subspace is real).
@@ -775,6 +776,98 @@ fn admissible_basis_real(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: f64) -> Res
     }
 }
 
+/// Orthonormal basis of the columns of `m` (full column rank) by modified Gram–Schmidt applied
+/// twice ("twice is enough" for orthogonality to working precision), without the per-entry
+/// `hypot` of a complex Householder QR.
+fn orthonormalize<T: ComplexField<RealField = f64> + Copy>(m: DMatrix<T>) -> DMatrix<T> {
+    match cholesky_qr(&m) {
+        Some(q) => q,
+        None => gram_schmidt_twice(m),
+    }
+}
+
+/// Cholesky QR: `G = Mᴴ M = L Lᴴ`, `Q = M L⁻ᴴ` (half the flops of Gram–Schmidt twice). Its loss
+/// of orthogonality is about `eps · κ(G)`; `None` (use Gram–Schmidt) unless `κ(G)` is at most
+/// 1e4 by the Cholesky diagonal, so `QᴴQ = I` to about 1e-12. The columns span range(M) either
+/// way, so a small loss only perturbs the ascent, never the admissibility of X.
+fn cholesky_qr<T: ComplexField<RealField = f64> + Copy>(m: &DMatrix<T>) -> Option<DMatrix<T>> {
+    let (n, r) = m.shape();
+    let data = m.as_slice();
+    let col = |j: usize| &data[j * n..(j + 1) * n];
+    // Lower-triangular L (row-major r x r), G built column by column.
+    let mut l = vec![T::zero(); r * r];
+    let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
+    for j in 0..r {
+        for i in j..r {
+            // G_ij = col_iᴴ col_j, then subtract Σ_k L_ik conj(L_jk).
+            let mut s = T::zero();
+            for (a, b) in col(i).iter().zip(col(j)) {
+                s += a.conjugate() * *b;
+            }
+            for k in 0..j {
+                s -= l[i * r + k] * l[j * r + k].conjugate();
+            }
+            if i == j {
+                let d = s.real();
+                if !(d > 0.0) || !d.is_finite() {
+                    return None;
+                }
+                let d = d.sqrt();
+                dmin = dmin.min(d);
+                dmax = dmax.max(d);
+                l[j * r + j] = T::from_real(d);
+            } else {
+                l[i * r + j] = s / l[j * r + j];
+            }
+        }
+    }
+    if !(dmax <= 1e2 * dmin) {
+        return None;
+    }
+    // Q Lᴴ = M: q_j = (m_j − Σ_{k<j} q_k conj(L_jk)) / L_jj.
+    let mut q = m.clone();
+    let qd = q.as_mut_slice();
+    for j in 0..r {
+        let (done, rest) = qd.split_at_mut(j * n);
+        let v = &mut rest[..n];
+        for (k, qk) in done.chunks_exact(n).enumerate() {
+            let c = l[j * r + k].conjugate();
+            for (vi, qi) in v.iter_mut().zip(qk) {
+                *vi -= *qi * c;
+            }
+        }
+        let inv = T::from_real(1.0 / l[j * r + j].real());
+        v.iter_mut().for_each(|z| *z *= inv);
+    }
+    Some(q)
+}
+
+fn gram_schmidt_twice<T: ComplexField<RealField = f64> + Copy>(mut m: DMatrix<T>) -> DMatrix<T> {
+    let (n, r) = m.shape();
+    let data = m.as_mut_slice();
+    for j in 0..r {
+        let (done, rest) = data.split_at_mut(j * n);
+        let v = &mut rest[..n];
+        for _pass in 0..2 {
+            for q in done.chunks_exact(n) {
+                let mut proj = T::zero();
+                for (qi, vi) in q.iter().zip(v.iter()) {
+                    proj += qi.conjugate() * *vi;
+                }
+                for (qi, vi) in q.iter().zip(v.iter_mut()) {
+                    *vi -= *qi * proj;
+                }
+            }
+        }
+        let nrm = v.iter().map(|z| z.modulus_squared()).sum::<f64>().sqrt();
+        if nrm > 0.0 {
+            let inv = T::from_real(1.0 / nrm);
+            v.iter_mut().for_each(|z| *z *= inv);
+        }
+    }
+    m
+}
+
 /// Solves `(H − λI) W = R` for upper Hessenberg `H` by Gaussian elimination with partial pivoting
 /// (O(n²) factorization, column-oriented back substitution). `None` when a pivot is negligible
 /// against `‖H − λI‖`.
@@ -785,13 +878,11 @@ fn hessenberg_solve<T: ComplexField<RealField = f64> + Copy>(
 ) -> Option<DMatrix<T>> {
     let n = h.nrows();
     let mut m: DMatrix<T> = h.map(|v| T::from_real(v));
-    let mut scale = 0.0_f64;
     for i in 0..n {
         m[(i, i)] -= lambda;
     }
-    for z in m.iter() {
-        scale = scale.max(z.modulus());
-    }
+    // An upper bound of max |(H − λI)_ij| without a modulus (hypot) per entry.
+    let scale = h.iter().fold(0.0_f64, |acc, v| acc.max(v.abs())) + lambda.modulus();
     let tiny = (n as f64) * f64::EPSILON * scale.max(f64::MIN_POSITIVE) * 4.0;
     let nr = rhs.ncols();
     for k in 0..n.saturating_sub(1) {
@@ -829,7 +920,7 @@ fn hessenberg_solve<T: ComplexField<RealField = f64> + Copy>(
             }
         }
     }
-    if rhs.iter().all(|z| z.modulus().is_finite()) {
+    if rhs.iter().all(|z| z.real().is_finite() && z.imaginary().is_finite()) {
         Some(rhs)
     } else {
         None
