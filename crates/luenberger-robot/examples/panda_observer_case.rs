@@ -3,7 +3,7 @@
 //! `(Adᵀ, Cᵀ, poles)` in the JSON format of `luenberger`'s `place_cases` example, so that the
 //! placement can be timed and profiled on its own.
 //!
-//! Usage: `panda_observer_case OUT.json`
+//! Usage: `panda_observer_case OUT.json` (also prints the median time of `observer_gain` on it)
 
 use luenberger::discretize::{discretize, Method};
 use luenberger_robot::{linearize, load_urdf, LinearizeOptions, ModelOptions, Workspace};
@@ -34,5 +34,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "poles": poles,
     }]);
     std::fs::write(&out, serde_json::to_string(&case)?)?;
+    // The same design through `observer_gain`, timed (median of 201) for comparison with
+    // `place_cases` on the written file.
+    let model = luenberger::Model::Discrete(d);
+    let cpoles: Vec<luenberger::Complex<f64>> =
+        poles.iter().map(|p| luenberger::Complex::new(p[0], p[1])).collect();
+    let mut times = Vec::new();
+    let mut design = None;
+    for _ in 0..201 {
+        let t0 = std::time::Instant::now();
+        let r = luenberger::observer_gain(
+            &model,
+            &cpoles,
+            luenberger::ObserverForm::Predictor,
+            &luenberger::PlaceOptions::default(),
+        )?;
+        times.push(t0.elapsed().as_secs_f64());
+        design = Some(r);
+    }
+    times.sort_by(f64::total_cmp);
+    if let Some(d) = design {
+        println!(
+            "observer_gain: median {:.1} us, {} sweeps, kappa {:.4e}, pole error {:.2e}, warnings {:?}",
+            times[times.len() / 2] * 1e6,
+            d.report.iterations,
+            d.report.eigenvector_condition,
+            d.report.max_relative_pole_error,
+            d.report.warnings
+        );
+    }
     Ok(())
 }
