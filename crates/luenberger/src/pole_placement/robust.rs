@@ -208,14 +208,14 @@ pub(crate) fn place_robust(
                 }
             }
             last_gain = log_gain.exp_m1();
-            if ws.omega == 0.0 && last_gain < options.relative_tolerance {
-                converged = true;
-                break;
-            }
-            if ws.omega > 0.0 && last_gain < options.relative_tolerance {
+            if last_gain < options.relative_tolerance {
+                if !ws.over_relax {
+                    converged = true;
+                    break;
+                }
                 // Over-relaxed sweeps have stalled: finish with plain sweeps, whose stopping
                 // point is a true stationary point of the coordinate ascent.
-                ws.omega = 0.0;
+                ws.over_relax = false;
             }
         }
     }
@@ -322,7 +322,8 @@ impl Basis {
 /// `[x, x̄] = [u, v] [[1, 1], [i, −i]]`, `|det X| = 2^(pairs) |det X_r|` and the |det X| ascent
 /// runs on `X_r` without any complex n x n arithmetic.
 struct Workspace {
-    omega: f64,
+    /// Column steps are over-relaxed by [`OVER_RELAXATION`] until a sweep stalls.
+    over_relax: bool,
     n: usize,
     x: Vec<f64>,
     yt: Vec<f64>,
@@ -368,7 +369,7 @@ fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
 impl Workspace {
     fn new(n: usize, d: usize) -> Self {
         Workspace {
-            omega: OVER_RELAXATION,
+            over_relax: true,
             n,
             x: vec![0.0; n * n],
             yt: vec![0.0; n * n],
@@ -516,10 +517,10 @@ impl Workspace {
             axpy(self.c[k].re / cn, &sl[k * n..(k + 1) * n], &mut self.du);
         }
         let col = &mut self.x[j * n..(j + 1) * n];
-        if self.omega > 0.0 {
+        if self.over_relax {
             // Over-relaxation: go past the column optimum x* along x* − x_old, as long as
             // |det X| still grows (y·x_old = 1, y·x* = ‖Sᵀ y‖).
-            let w = self.omega;
+            let w = OVER_RELAXATION;
             for i in 0..n {
                 self.dv[i] = (1.0 + w) * self.du[i] - w * col[i];
             }
@@ -569,7 +570,7 @@ impl Workspace {
             return;
         }
         let phase = z.conj() / zn;
-        let w = self.omega;
+        let w = OVER_RELAXATION;
         let mut nt2 = 0.0;
         for k in 0..d {
             let t = self.c[k] * phase * (1.0 + w) - self.t[k] * w;
@@ -644,7 +645,7 @@ impl Workspace {
             let e2 = if v2 == ZERO { ZERO } else { (self.q[k] - e1 * g1) / g2 };
             self.c[k] = v1 * e1 + v2 * e2;
         }
-        if self.omega > 0.0 && mu > 0.0 {
+        if self.over_relax && mu > 0.0 {
             self.over_relax_pair(sr, si, j);
         }
         // x = S c: u = S_re c_re − S_im c_im, v = S_re c_im + S_im c_re.
