@@ -235,11 +235,12 @@ fn t1_7_convergence_bound_is_reported_not_an_error() {
     let a = m(4, 4, &[0.0, 7.0, 0.0, 0.0, 0.0, 0.0, 0.0, 7.0 / 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     let b = m(4, 2, &[0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]);
     let mut o = robust();
+    // Three sweeps: too few for either stopping test (the κ stall test needs 4 stale sweeps).
     o.relative_tolerance = 1e-16;
-    o.max_iterations = 42;
+    o.max_iterations = 3;
     let (k, rep) = place(&a, &b, &reals(&[-1.0, -2.0, -3.0, -4.0]), &o).unwrap();
-    assert_eq!(rep.iterations, 42);
-    assert!(rep.warnings.iter().any(|w| w.contains("not converged within 42")), "{:?}", rep.warnings);
+    assert_eq!(rep.iterations, 3);
+    assert!(rep.warnings.iter().any(|w| w.contains("not converged within 3")), "{:?}", rep.warnings);
     assert_poles(&(&a - &b * &k), &reals(&[-1.0, -2.0, -3.0, -4.0]), 1e-8, 1e-8);
 }
 
@@ -357,7 +358,8 @@ fn t4_2_mimo_paper_example() {
     let (_, rep) = place(&a, &b, &p, &PlaceOptions::default()).unwrap();
     // ControlSystems.jl prints cond(X) ≈ 39.4; scipy YT (defaults) gives 39.823 with unit
     // columns, and 39.854 when iterated to convergence (rtol 1e-10): maximal |det X| is not
-    // exactly minimal κ. We sit at the |det X| optimum.
+    // exactly minimal κ. We return the better (by κ₂) of the last iterate and the iterate of
+    // least κ_F seen on the way.
     assert!(rep.eigenvector_condition <= 39.823 * 1.001, "kappa {}", rep.eigenvector_condition);
 }
 
@@ -606,4 +608,26 @@ fn t7_5_discrete_double_integrator() {
     let (k, _) = place(&ad, &bd, &[c(0.78, 0.18), c(0.78, -0.18)], &PlaceOptions::default()).unwrap();
     // MATLAB: K = [0.0808, 0.3996] (exact for these poles); the R package's sign-flipped answer is wrong.
     assert_gain(&k, &[0.0808, 0.3996], 1e-12);
+}
+
+// ---- Repeated poles: the error of a cluster is measured on its polynomial ----
+
+#[test]
+fn repeated_poles_report_the_cluster_polynomial_error() {
+    // Double integrator, one input, [-2, -2]: the closed loop is a 2x2 Jordan block, whose
+    // computed eigenvalues are off by ~sqrt(eps); the cluster polynomial (z + 2)^2 is exact.
+    let a = m(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+    let b = m(2, 1, &[0.0, 1.0]);
+    let p = reals(&[-2.0, -2.0]);
+    let (k, rep) = place(&a, &b, &p, &PlaceOptions::default()).unwrap();
+    assert!((k[(0, 0)] - 4.0).abs() < 1e-12 && (k[(0, 1)] - 4.0).abs() < 1e-12, "{k}");
+    assert!(rep.max_relative_pole_error < 1e-14, "{}", rep.max_relative_pole_error);
+    assert!(!rep.warnings.iter().any(|w| w.contains("pole error")), "{:?}", rep.warnings);
+    // The defective closed loop is still named, with what it means.
+    assert!(rep.warnings.iter().any(|w| w.contains("Jordan block")), "{:?}", rep.warnings);
+    // A triple pole on a triple integrator (z + 1)^3.
+    let a3 = m(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+    let b3 = m(3, 1, &[0.0, 0.0, 1.0]);
+    let (_, rep) = place(&a3, &b3, &reals(&[-1.0, -1.0, -1.0]), &PlaceOptions::default()).unwrap();
+    assert!(rep.max_relative_pole_error < 1e-13, "{}", rep.max_relative_pole_error);
 }
