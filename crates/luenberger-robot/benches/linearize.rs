@@ -83,6 +83,12 @@ fn bench(c: &mut Criterion) {
         })
     });
     c.bench_function("panda/load_urdf", |b| b.iter(|| load_urdf(black_box(&text), &panda_options())));
+    // The share of load_urdf that is urdf-rs's own parse (the rest: our roxmltree pass for the
+    // `<inertial>` check, validation and the model build).
+    c.bench_function("panda/urdf_rs_parse_only", |b| b.iter(|| urdf_rs::read_from_string(black_box(&text))));
+    c.bench_function("panda/roxmltree_parse_only", |b| {
+        b.iter(|| roxmltree::Document::parse(black_box(&text)).map(|d| d.root().children().count()))
+    });
 }
 
 criterion_group! {
