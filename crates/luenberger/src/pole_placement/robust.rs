@@ -771,9 +771,10 @@ fn admissible_basis_real(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: f64) -> Res
             for k in 0..r {
                 m[(nc + k, k)] = 1.0;
             }
-            Ok(m.qr().q())
+            Ok(orthonormalize(m))
         }
-        None => Ok(null_space_svd(h, f, lambda)?.qr().q()),
+        // The SVD null space is orthonormal already.
+        None => null_space_svd(h, f, lambda),
     }
 }
 
