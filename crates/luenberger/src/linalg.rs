@@ -73,6 +73,204 @@ pub fn pbh_sigma_min(a: &DMatrix<f64>, c: &DMatrix<f64>, lambda: Complex<f64>) -
     m.singular_values().iter().copied().fold(f64::INFINITY, f64::min)
 }
 
+/// Eigenvalues of a square real matrix without the Schur vectors: Householder reduction to
+/// Hessenberg form, then the Francis implicit double-shift QR iteration applied only to the active
+/// block (EISPACK's `hqr` scheme, with exceptional shifts after 10 and 20 stalled iterations).
+/// About half the work of [`eigenvalues`], which also accumulates `Q`. Falls back to
+/// [`eigenvalues`] if the iteration does not converge within `30 n` double steps. The order is
+/// that of the diagonal of the quasi-triangular form this iteration reaches (not necessarily the
+/// order of [`eigenvalues`]).
+///
+/// # Errors
+/// [`Error::NoConvergence`] if the fallback also fails.
+pub fn eigenvalues_only(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
+    let n = a.nrows();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let hm = nalgebra::linalg::Hessenberg::new(a.clone()).h();
+    // Row-major copy: the double steps sweep rows.
+    let mut h: Vec<f64> = (0..n * n).map(|k| hm[(k / n, k % n)]).collect();
+    match hessenberg_qr(&mut h, n, 30 * n) {
+        Some(ev) => Ok(ev),
+        None => eigenvalues(a),
+    }
+}
+
+/// Eigenvalues of the upper Hessenberg matrix `h` (row-major n x n, overwritten), or `None` if
+/// more than `max_steps` double steps are needed.
+fn hessenberg_qr(h: &mut [f64], n: usize, max_steps: usize) -> Option<Vec<Complex<f64>>> {
+    let at = |i: isize, j: isize| (i as usize) * n + j as usize;
+    let eps = f64::EPSILON;
+    let mut anorm = 0.0;
+    for i in 0..n {
+        for j in i.saturating_sub(1)..n {
+            anorm += h[i * n + j].abs();
+        }
+    }
+    if !anorm.is_finite() {
+        return None;
+    }
+    let mut wr = vec![0.0; n];
+    let mut wi = vec![0.0; n];
+    let mut nn = n as isize - 1;
+    let mut shift = 0.0;
+    let mut steps = 0;
+    while nn >= 0 {
+        let mut its = 0;
+        loop {
+            // Deflation: the lowest l with a negligible subdiagonal h[l, l−1].
+            let mut l = nn;
+            while l >= 1 {
+                let mut s = h[at(l - 1, l - 1)].abs() + h[at(l, l)].abs();
+                if s == 0.0 {
+                    s = anorm;
+                }
+                if h[at(l, l - 1)].abs() <= eps * s {
+                    h[at(l, l - 1)] = 0.0;
+                    break;
+                }
+                l -= 1;
+            }
+            let mut x = h[at(nn, nn)];
+            if l == nn {
+                wr[nn as usize] = x + shift;
+                wi[nn as usize] = 0.0;
+                nn -= 1;
+                break;
+            }
+            let mut y = h[at(nn - 1, nn - 1)];
+            let mut w = h[at(nn, nn - 1)] * h[at(nn - 1, nn)];
+            if l == nn - 1 {
+                // A 2x2 block: its eigenvalues in closed form.
+                let p = 0.5 * (y - x);
+                let q = p * p + w;
+                let z = q.abs().sqrt();
+                let xs = x + shift;
+                let (i, j) = ((nn - 1) as usize, nn as usize);
+                if q >= 0.0 {
+                    let z = p + z.copysign(p);
+                    wr[i] = xs + z;
+                    wr[j] = if z != 0.0 { xs - w / z } else { xs + z };
+                    wi[i] = 0.0;
+                    wi[j] = 0.0;
+                } else {
+                    wr[i] = xs + p;
+                    wr[j] = xs + p;
+                    wi[i] = z;
+                    wi[j] = -z;
+                }
+                nn -= 2;
+                break;
+            }
+            if steps >= max_steps {
+                return None;
+            }
+            if its == 10 || its == 20 {
+                // Exceptional shift.
+                shift += x;
+                for i in 0..=nn {
+                    h[at(i, i)] -= x;
+                }
+                let s = h[at(nn, nn - 1)].abs() + h[at(nn - 1, nn - 2)].abs();
+                x = 0.75 * s;
+                y = x;
+                w = -0.4375 * s * s;
+            }
+            its += 1;
+            steps += 1;
+            // Start the bulge where two consecutive subdiagonals are small enough.
+            let mut m = nn - 2;
+            let (mut p, mut q, mut r);
+            loop {
+                let z = h[at(m, m)];
+                let r0 = x - z;
+                let s0 = y - z;
+                p = (r0 * s0 - w) / h[at(m + 1, m)] + h[at(m, m + 1)];
+                q = h[at(m + 1, m + 1)] - z - r0 - s0;
+                r = h[at(m + 2, m + 1)];
+                let s = p.abs() + q.abs() + r.abs();
+                p /= s;
+                q /= s;
+                r /= s;
+                if m == l {
+                    break;
+                }
+                let u = h[at(m, m - 1)].abs() * (q.abs() + r.abs());
+                let v = p.abs() * (h[at(m - 1, m - 1)].abs() + z.abs() + h[at(m + 1, m + 1)].abs());
+                if u <= eps * v {
+                    break;
+                }
+                m -= 1;
+            }
+            for i in m + 2..=nn {
+                h[at(i, i - 2)] = 0.0;
+                if i != m + 2 {
+                    h[at(i, i - 3)] = 0.0;
+                }
+            }
+            // Double step: chase the bulge from row m down to nn.
+            let mut k = m;
+            while k < nn {
+                let mut scale = 1.0;
+                if k != m {
+                    p = h[at(k, k - 1)];
+                    q = h[at(k + 1, k - 1)];
+                    r = if k != nn - 1 { h[at(k + 2, k - 1)] } else { 0.0 };
+                    scale = p.abs() + q.abs() + r.abs();
+                    if scale != 0.0 {
+                        p /= scale;
+                        q /= scale;
+                        r /= scale;
+                    }
+                }
+                let s = (p * p + q * q + r * r).sqrt().copysign(p);
+                if s != 0.0 {
+                    if k == m {
+                        if l != m {
+                            h[at(k, k - 1)] = -h[at(k, k - 1)];
+                        }
+                    } else {
+                        h[at(k, k - 1)] = -s * scale;
+                    }
+                    p += s;
+                    let xk = p / s;
+                    let yk = q / s;
+                    let zk = r / s;
+                    q /= p;
+                    r /= p;
+                    for j in k..=nn {
+                        let mut t = h[at(k, j)] + q * h[at(k + 1, j)];
+                        if k != nn - 1 {
+                            t += r * h[at(k + 2, j)];
+                            h[at(k + 2, j)] -= t * zk;
+                        }
+                        h[at(k + 1, j)] -= t * yk;
+                        h[at(k, j)] -= t * xk;
+                    }
+                    let last = nn.min(k + 3);
+                    for i in l..=last {
+                        let mut t = xk * h[at(i, k)] + yk * h[at(i, k + 1)];
+                        if k != nn - 1 {
+                            t += zk * h[at(i, k + 2)];
+                            h[at(i, k + 2)] -= t * r;
+                        }
+                        h[at(i, k + 1)] -= t * q;
+                        h[at(i, k)] -= t;
+                    }
+                }
+                k += 1;
+            }
+        }
+    }
+    let ev: Vec<Complex<f64>> = (0..n).map(|i| Complex::new(wr[i], wi[i])).collect();
+    if ev.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+        Some(ev)
+    } else {
+        None
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,5 +297,72 @@ mod tests {
         let c = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
         assert!(pbh_sigma_min(&a, &c, Complex::new(-2.0, 0.0)) < 1e-15);
         assert!(pbh_sigma_min(&a, &c, Complex::new(-1.0, 0.0)) > 0.5);
+    }
+
+    /// Greedy matching of two eigenvalue lists; the largest distance.
+    fn spectral_distance(a: &[Complex<f64>], b: &[Complex<f64>]) -> f64 {
+        let mut used = vec![false; b.len()];
+        let mut worst = 0.0_f64;
+        for &x in a {
+            let (k, d) = (0..b.len())
+                .filter(|&k| !used[k])
+                .map(|k| (k, (b[k] - x).norm()))
+                .min_by(|p, q| p.1.total_cmp(&q.1))
+                .unwrap();
+            used[k] = true;
+            worst = worst.max(d);
+        }
+        worst
+    }
+
+    #[test]
+    fn eigenvalues_only_agree_with_the_schur_form_on_random_matrices() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for n in 1..=40 {
+            for _ in 0..3 {
+                let a = DMatrix::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0));
+                // The iteration itself, not its fallback.
+                let hm = nalgebra::linalg::Hessenberg::new(a.clone()).h();
+                let mut h: Vec<f64> = (0..n * n).map(|k| hm[(k / n, k % n)]).collect();
+                let fast = hessenberg_qr(&mut h, n, 30 * n).expect("converges");
+                let slow = eigenvalues(&a).unwrap();
+                assert_eq!(fast.len(), n);
+                let scale = a.norm().max(1.0);
+                assert!(spectral_distance(&fast, &slow) < 1e-9 * scale, "n = {n}");
+                // Each eigenvalue makes A − λI singular, and they sum to the trace.
+                for &l in &fast {
+                    let m = DMatrix::from_fn(n, n, |i, j| {
+                        Complex::new(a[(i, j)], 0.0) - if i == j { l } else { Complex::new(0.0, 0.0) }
+                    });
+                    let smin = m.singular_values().iter().copied().fold(f64::INFINITY, f64::min);
+                    assert!(smin < 1e-10 * scale, "n = {n}, sigma_min {smin:e}");
+                }
+                let sum: Complex<f64> = fast.iter().sum();
+                assert!((sum.re - a.trace()).abs() < 1e-10 * scale && sum.im.abs() < 1e-10 * scale);
+            }
+        }
+    }
+
+    #[test]
+    fn eigenvalues_only_on_structured_matrices() {
+        let rot = DMatrix::from_row_slice(2, 2, &[0.0, -2.0, 2.0, 0.0]);
+        let mut ev = eigenvalues_only(&rot).unwrap();
+        ev.sort_by(|x, y| x.im.total_cmp(&y.im));
+        assert!((ev[0] - Complex::new(0.0, -2.0)).norm() < 1e-14);
+        assert!((ev[1] - Complex::new(0.0, 2.0)).norm() < 1e-14);
+        assert_eq!(eigenvalues_only(&DMatrix::zeros(5, 5)).unwrap(), vec![Complex::new(0.0, 0.0); 5]);
+        assert!(eigenvalues_only(&DMatrix::zeros(0, 0)).unwrap().is_empty());
+        // Triangular: the diagonal.
+        let t = DMatrix::from_fn(6, 6, |i, j| if j >= i { (i + 2 * j + 1) as f64 } else { 0.0 });
+        let want: Vec<Complex<f64>> = (0..6).map(|i| Complex::new(t[(i, i)], 0.0)).collect();
+        assert!(spectral_distance(&eigenvalues_only(&t).unwrap(), &want) < 1e-12 * t.norm());
+        // A shifted cyclic permutation: eigenvalues 0.5 + the 8th roots of unity.
+        let c = DMatrix::from_fn(8, 8, |i, j| {
+            f64::from(u8::from((i + 1) % 8 == j)) + if i == j { 0.5 } else { 0.0 }
+        });
+        let want: Vec<Complex<f64>> =
+            (0..8).map(|k| Complex::from_polar(1.0, std::f64::consts::TAU * k as f64 / 8.0) + 0.5).collect();
+        assert!(spectral_distance(&eigenvalues_only(&c).unwrap(), &want) < 1e-12);
     }
 }

@@ -497,7 +497,8 @@ fn build_report(
     options: &PlaceOptions,
 ) -> Result<PlacementReport> {
     let a_cl = a - b * k;
-    let eig = linalg::eigenvalues(&a_cl)?;
+    // Computed from the returned closed loop (never copied from the construction).
+    let eig = linalg::eigenvalues_only(&a_cl)?;
     // Kept eigenvalues join the targets so that the matching sees the whole spectrum.
     let mut targets: Vec<Complex<f64>> = poles.to_vec();
     targets.extend(meta.kept.iter().copied());
