@@ -13,6 +13,7 @@ struct Row {
     kappa_ours: f64,
     kappa_scipy: f64,
     err: f64,
+    sweeps: usize,
 }
 
 fn load(name: &str) -> Value {
@@ -51,6 +52,7 @@ fn run(cases: &[(u64, usize, usize)], fixture: &Value) -> Vec<Row> {
             kappa_ours: kappa,
             kappa_scipy: ex["kappa_x"].as_f64().unwrap(),
             err: rep.max_relative_pole_error,
+            sweeps: rep.iterations,
         });
     }
     rows
@@ -72,8 +74,9 @@ fn summarize(label: &str, rows: &[Row]) {
     let ratio = median(rows.iter().map(|r| r.kappa_ours / r.kappa_scipy).collect());
     let better = rows.iter().filter(|r| r.kappa_ours <= r.kappa_scipy * (1.0 + 1e-9)).count();
     let worst_err = rows.iter().filter(|r| r.kappa_ours < 1e5).map(|r| r.err).fold(0.0, f64::max);
+    let sweeps = rows.iter().map(|r| r.sweeps).sum::<usize>() as f64 / rows.len().max(1) as f64;
     println!(
-        "{label}: {} cases, median kappa ours {ours:.4e}, scipy YT {theirs:.4e}, median ratio {ratio:.4}, ours <= scipy in {better}, worst well-conditioned pole error {worst_err:.2e}",
+        "{label}: {} cases, median kappa ours {ours:.4e}, scipy YT {theirs:.4e}, median ratio {ratio:.4}, ours <= scipy in {better}, worst well-conditioned pole error {worst_err:.2e}, mean sweeps {sweeps:.2}",
         rows.len()
     );
     assert!(ours <= theirs, "{label}: median kappa {ours:e} worse than scipy YT {theirs:e}");
