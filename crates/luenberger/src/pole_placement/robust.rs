@@ -35,7 +35,8 @@
 //!   subsystem) falls back to an SVD null space.
 //! * `Y = X_r⁻¹` is kept transposed (row k of `Y` contiguous) and updated by Sherman–Morrison (real
 //!   pole) and a rank-2 Woodbury step (pair), O(n²) per column with no allocation; it is
-//!   recomputed by LU once per sweep to stop drift.
+//!   recomputed by LU after the first sweeps to stop drift, then every 4 and every 16 sweeps while
+//!   the measured drift stays negligible (at n = 14 one refresh costs half a sweep to a sweep).
 //! * For a pair, with rows `a, b` of `Y` and `x = S c`, the determinant ratio is the Hermitian
 //!   form `cᴴ H c`, `H = (f gᴴ − g fᴴ) / 2i`, `f = conj(Sᵀ a)`, `g = conj(Sᵀ b)`: its extreme
 //!   eigenvector, from a 2x2 problem in span(f, g), is the exact maximizer.
@@ -181,7 +182,7 @@ pub(crate) fn place_robust(
             // Refresh X⁻¹ so rounding in the rank-one updates cannot accumulate: when the
             // admissible subspaces are close to each other (A near identity, as a discretized
             // model is) X starts ill-conditioned and the updated inverse drifts within a sweep.
-            // Where the measured drift is negligible the refresh interval doubles (up to 8).
+            // Where the measured drift is negligible the refresh interval grows 4x (up to 16).
             if sweep > 0 {
                 if !ws.maybe_refresh() {
                     return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 });
@@ -402,7 +403,7 @@ impl Workspace {
         }
         let scale = self.yt.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let drift = self.old.iter().zip(&self.yt).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
-        self.interval = if drift <= 1e-10 * scale { (2 * self.interval).min(8) } else { 1 };
+        self.interval = if drift <= 1e-10 * scale { (4 * self.interval).min(16) } else { 1 };
         self.until_refresh = self.interval - 1;
         true
     }
