@@ -450,25 +450,34 @@ impl Workspace {
         }
         let out = &mut self.yt;
         out.iter_mut().for_each(|v| *v = 0.0);
+        // Solve for all n right-hand sides at once, step k applied to every column before step
+        // k + 1: each column sees the same operations in the same order as a column-by-column
+        // solve (bit for bit), but the n columns form independent chains, so the divisions and
+        // short updates of one column overlap with those of the others.
         for (c, oc) in out.chunks_exact_mut(n).enumerate() {
             oc[c] = 1.0;
             for k in 0..n {
                 oc.swap(k, self.piv[k]);
             }
-            // The permuted unit vector is zero above its single 1: start the forward solve there.
-            let first = oc.iter().position(|&v| v != 0.0).unwrap_or(n);
-            for k in first..n {
+        }
+        for k in 0..n {
+            let lk = &m[k * n + k + 1..(k + 1) * n];
+            for oc in out.chunks_exact_mut(n) {
+                // Zero above the permuted unit vector's 1 (and wherever the solve gives 0).
                 let v = oc[k];
                 if v != 0.0 {
-                    axpy(-v, &m[k * n + k + 1..(k + 1) * n], &mut oc[k + 1..]);
+                    axpy(-v, lk, &mut oc[k + 1..]);
                 }
             }
-            for k in (0..n).rev() {
-                let uk = &m[k * n..(k + 1) * n];
-                let v = oc[k] / uk[k];
+        }
+        for k in (0..n).rev() {
+            let uk = &m[k * n..(k + 1) * n];
+            let (d, above) = (uk[k], &uk[..k]);
+            for oc in out.chunks_exact_mut(n) {
+                let v = oc[k] / d;
                 oc[k] = v;
                 if v != 0.0 {
-                    axpy(-v, &uk[..k], &mut oc[..k]);
+                    axpy(-v, above, &mut oc[..k]);
                 }
             }
         }
