@@ -329,7 +329,6 @@ struct Workspace {
     x: Vec<f64>,
     yt: Vec<f64>,
     lu: Vec<f64>,
-    piv: Vec<usize>,
     old: Vec<f64>,
     interval: usize,
     until_refresh: usize,
@@ -375,7 +374,6 @@ impl Workspace {
             x: vec![0.0; n * n],
             yt: vec![0.0; n * n],
             lu: vec![0.0; n * n],
-            piv: vec![0; n],
             old: vec![0.0; n * n],
             interval: 1,
             until_refresh: 0,
@@ -408,80 +406,22 @@ impl Workspace {
         true
     }
 
-    /// `yt = (X_rᵀ)⁻¹` by LU with partial pivoting on contiguous columns; false when X_r is
-    /// singular to working precision.
+    /// `yt = (X_rᵀ)⁻¹` by the crate's LU solve (partial pivoting; fixed-size kernels for
+    /// n ≤ 16) on `X_rᵀ` with identity right-hand sides; false when X_r is singular to working
+    /// precision.
     fn refresh_inverse(&mut self) -> bool {
         let n = self.n;
-        let m = &mut self.lu;
         for i in 0..n {
             for j in 0..n {
-                m[j * n + i] = self.x[i * n + j];
+                self.lu[j * n + i] = self.x[i * n + j];
             }
         }
-        for k in 0..n {
-            let col = &m[k * n..(k + 1) * n];
-            let mut p = k;
-            for i in k + 1..n {
-                if col[i].abs() > col[p].abs() {
-                    p = i;
-                }
-            }
-            let piv = col[p];
-            if !(piv != 0.0) || !piv.is_finite() {
-                return false;
-            }
-            self.piv[k] = p;
-            if p != k {
-                for j in 0..n {
-                    m.swap(j * n + k, j * n + p);
-                }
-            }
-            for i in k + 1..n {
-                m[k * n + i] /= piv;
-            }
-            let (left, right) = m.split_at_mut((k + 1) * n);
-            let lk = &left[k * n + k + 1..(k + 1) * n];
-            for cj in right.chunks_exact_mut(n) {
-                let f = cj[k];
-                if f != 0.0 {
-                    axpy(-f, lk, &mut cj[k + 1..]);
-                }
-            }
+        self.yt.iter_mut().for_each(|v| *v = 0.0);
+        for c in 0..n {
+            self.yt[c * n + c] = 1.0;
         }
-        let out = &mut self.yt;
-        out.iter_mut().for_each(|v| *v = 0.0);
-        // Solve for all n right-hand sides at once, step k applied to every column before step
-        // k + 1: each column sees the same operations in the same order as a column-by-column
-        // solve (bit for bit), but the n columns form independent chains, so the divisions and
-        // short updates of one column overlap with those of the others.
-        for (c, oc) in out.chunks_exact_mut(n).enumerate() {
-            oc[c] = 1.0;
-            for k in 0..n {
-                oc.swap(k, self.piv[k]);
-            }
-        }
-        for k in 0..n {
-            let lk = &m[k * n + k + 1..(k + 1) * n];
-            for oc in out.chunks_exact_mut(n) {
-                // Zero above the permuted unit vector's 1 (and wherever the solve gives 0).
-                let v = oc[k];
-                if v != 0.0 {
-                    axpy(-v, lk, &mut oc[k + 1..]);
-                }
-            }
-        }
-        for k in (0..n).rev() {
-            let uk = &m[k * n..(k + 1) * n];
-            let (d, above) = (uk[k], &uk[..k]);
-            for oc in out.chunks_exact_mut(n) {
-                let v = oc[k] / d;
-                oc[k] = v;
-                if v != 0.0 {
-                    axpy(-v, above, &mut oc[..k]);
-                }
-            }
-        }
-        out.iter().all(|v| v.is_finite())
+        crate::lu_blocked::solve_in_place(&mut self.lu, n, &mut self.yt)
+            && self.yt.iter().all(|v| v.is_finite())
     }
 
     /// Sherman–Morrison after column j of X_r changed by `du` (kept in `self.du`); `den` is
