@@ -32,7 +32,7 @@ def test_reduced_observer_places_the_error_poles_and_gives_a_consistent_form():
     assert r.max_relative_pole_error < 1e-10
     # The estimate converges: run the observer next to the plant, zero input.
     x = np.array([0.1, -0.2, 0.3, -0.1])
-    z = np.zeros(2) - G @ (C @ np.zeros(4))
+    z = np.zeros(2)  # the observer starts knowing nothing of the velocities
     for _ in range(200):
         y = C @ x
         z = r.F @ z + r.H @ y + r.J @ np.zeros(2)

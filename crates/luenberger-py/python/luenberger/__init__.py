@@ -305,9 +305,7 @@ def reduced_observer_gain(A, B, C, poles, dt: Optional[float] = None, method: st
     g, f, h, j, report = _core.reduced_observer_gain(a, b, c, re, im, _dt(dt), _method(method),
                                                      _maxiter(maxiter),
                                                      None if rtol is None else float(rtol))
-    result = PlacementResult(g, report)
-    result._fields.update({"G": g, "F": f, "H": h, "J": j})
-    return result
+    return PlacementResult(g, report, G=g, F=f, H=h, J=j)
 
 
 def faster_poles(poles, factor: float, dt: Optional[float] = None) -> np.ndarray:

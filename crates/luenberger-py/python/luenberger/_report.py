@@ -105,8 +105,9 @@ class PlacementResult(Report):
 
     __slots__ = ()
 
-    def __init__(self, gain: np.ndarray, report_json: str):
+    def __init__(self, gain: np.ndarray, report_json: str, **extra: np.ndarray):
         super().__init__(json.loads(report_json))
+        self._fields.update(extra)
         self._fields["gain"] = gain
         self._fields["gain_matrix"] = gain  # scipy's name
         self._fields["achieved_poles"] = self._fields["achieved"]
