@@ -37,6 +37,10 @@
 //!   pole) and a rank-2 Woodbury step (pair), O(n²) per column with no allocation; it is
 //!   recomputed by LU after the first sweeps to stop drift, then every 4 and every 16 sweeps while
 //!   the measured drift stays negligible (at n = 14 one refresh costs half a sweep to a sweep).
+//! * Columns of `X_r`, rows of `Y`, the bases and the work vectors are zero-padded to a multiple
+//!   of 4 entries and stored as 4-lane vectors (`wide::f64x4`), so every dot product and update
+//!   is whole vector operations; for n ≤ 16 the sweep is compiled once per padded length and fully
+//!   unrolled. (Plain `f64` loops were left scalar by the compiler at these lengths.)
 //! * For a pair, with rows `a, b` of `Y` and `x = S c`, the determinant ratio is the Hermitian
 //!   form `cᴴ H c`, `H = (f gᴴ − g fᴴ) / 2i`, `f = conj(Sᵀ a)`, `g = conj(Sᵀ b)`: its extreme
 //!   eigenvector, from a 2x2 problem in span(f, g), is the exact maximizer.
@@ -58,6 +62,7 @@ use super::eigenvectors::condition_real;
 use super::{InputBasis, MethodOutcome, PlaceOptions, PoleItem};
 use crate::error::{Error, Result};
 use nalgebra::{Complex, ComplexField, DMatrix};
+use wide::f64x4;
 
 type C64 = Complex<f64>;
 
@@ -116,6 +121,7 @@ pub(crate) fn place_robust(
 
     // Admissible subspaces, one per item (a repeated item shares the basis of its first
     // occurrence). Real poles get real bases, pairs `S = S_re + i S_im` with `Sᴴ S = I`.
+    let nchunks = chunks(n);
     let mut bases: Vec<Basis> = Vec::with_capacity(items.len());
     for (i, it) in items.iter().enumerate() {
         if let Some(j) = (0..i).find(|&j| items[j] == *it) {
@@ -124,11 +130,8 @@ pub(crate) fn place_robust(
             continue;
         }
         let b = match *it {
-            PoleItem::Real(x) => Basis::Real(admissible_basis_real(&h, &f, x)?),
-            PoleItem::Pair(c) => {
-                let s = admissible_basis(&h, &f, c)?;
-                Basis::Pair { re: s.map(|z| z.re), im: s.map(|z| z.im) }
-            }
+            PoleItem::Real(x) => Basis::real(&admissible_basis_real(&h, &f, x)?, nchunks),
+            PoleItem::Pair(c) => Basis::pair(&admissible_basis(&h, &f, c)?, nchunks),
         };
         bases.push(b);
     }
@@ -152,10 +155,10 @@ pub(crate) fn place_robust(
         units.push((col, i));
         col += if matches!(it, PoleItem::Pair(_)) { 2 } else { 1 };
     }
-    let mut ws = Workspace::new(n, bases.iter().map(Basis::dim).max().unwrap_or(1));
+    let mut ws = Workspace::new(n, bases.iter().map(|s| s.d).max().unwrap_or(1));
     let mut attempt = 0;
     loop {
-        initial_vectors(items, &bases, n, attempt, &mut ws.x);
+        initial_vectors(items, &bases, nchunks, attempt, &mut ws.x);
         if ws.refresh_inverse() {
             break;
         }
@@ -165,7 +168,7 @@ pub(crate) fn place_robust(
         }
     }
 
-    let free = bases.iter().any(|s| s.dim() > 1);
+    let free = bases.iter().any(|s| s.d > 1);
     let mut stale = 0;
     let mut kappa_stalled = false;
     let pair_col: Vec<bool> = (0..n).map(|j| matches!(items[cols[j]], PoleItem::Pair(_))).collect();
@@ -201,13 +204,7 @@ pub(crate) fn place_robust(
                 }
             }
             iterations += 1;
-            let mut log_gain = 0.0;
-            for &(j, item) in &units {
-                match &bases[item] {
-                    Basis::Real(s) => log_gain += ws.update_real(s, j),
-                    Basis::Pair { re, im } => log_gain += ws.update_pair(re, im, j),
-                }
-            }
+            let log_gain = ws.sweep(&bases, &units);
             last_gain = log_gain.exp_m1();
             if last_gain < options.relative_tolerance {
                 if !ws.over_relax {
@@ -230,8 +227,8 @@ pub(crate) fn place_robust(
     }
 
     // Back to original coordinates; real basis and block-diagonal Λ_r.
-    let to_original = |xh: &[f64]| {
-        let xr = &t * DMatrix::from_column_slice(n, n, xh);
+    let to_original = |xh: &[V]| {
+        let xr = &t * ws.unpadded(xh);
         let mut scaled = xr.clone();
         for (j, &pair) in pair_col.iter().enumerate() {
             if pair {
@@ -273,7 +270,7 @@ pub(crate) fn place_robust(
 
 /// The iterate with the smallest `‖X⁻¹‖_F` seen (unit columns, so `κ_F(X) = √n ‖X⁻¹‖_F`).
 struct Best {
-    x: Vec<f64>,
+    x: Vec<V>,
     frob: f64,
 }
 
@@ -282,12 +279,10 @@ impl Best {
     /// `(a ∓ i b) / 2` from rows `a, b` of `X_r⁻¹`, so they weigh 1/2 in `‖X⁻¹‖_F²`.
     /// Returns whether it was taken.
     fn offer(&mut self, ws: &Workspace, pair_col: &[bool]) -> bool {
-        let n = ws.n;
         let mut f = 0.0;
-        for k in 0..n {
-            let col = &ws.yt[k * n..(k + 1) * n];
-            let w = if pair_col[k] { 0.5 } else { 1.0 };
-            f += w * dot(col, col);
+        for (row, &pair) in ws.yt.chunks_exact(ws.c).zip(pair_col) {
+            let w = if pair { 0.5 } else { 1.0 };
+            f += w * dot::<0>(row, row);
         }
         if f < self.frob {
             self.frob = f;
@@ -299,93 +294,160 @@ impl Best {
     }
 }
 
-/// Orthonormal basis of an admissible subspace.
+/// Four consecutive entries of a padded column ([`wide::f64x4`]: two SSE2 registers on the
+/// baseline x86-64 target, one AVX register where the build enables it).
+type V = f64x4;
+
+/// Orthonormal basis of an admissible subspace in the ascent's layout: `d` columns of `c`
+/// four-entry chunks each (the state dimension rounded up to a multiple of 4, zero-padded).
 #[derive(Clone)]
-enum Basis {
-    /// Real pole: real n x d.
-    Real(DMatrix<f64>),
-    /// Complex pole: `S = re + i im`, n x d each.
-    Pair { re: DMatrix<f64>, im: DMatrix<f64> },
+struct Basis {
+    d: usize,
+    /// Real pole: the basis; pair: `Re S`.
+    re: Vec<V>,
+    /// Pair: `Im S` (`Sᴴ S = I`); empty for a real pole.
+    im: Vec<V>,
 }
 
 impl Basis {
-    fn dim(&self) -> usize {
-        match self {
-            Basis::Real(s) => s.ncols(),
-            Basis::Pair { re, .. } => re.ncols(),
+    fn pad<T: Copy>(s: &DMatrix<T>, c: usize, part: impl Fn(T) -> f64) -> Vec<V> {
+        let (n, d) = s.shape();
+        let mut out = vec![V::ZERO; c * d];
+        let flat: &mut [f64] = bytemuck::cast_slice_mut(&mut out);
+        for (k, col) in s.as_slice().chunks_exact(n.max(1)).enumerate().take(d) {
+            for (o, v) in flat[k * 4 * c..k * 4 * c + n].iter_mut().zip(col) {
+                *o = part(*v);
+            }
         }
+        out
+    }
+    fn real(s: &DMatrix<f64>, c: usize) -> Self {
+        Basis { d: s.ncols(), re: Self::pad(s, c, |v| v), im: Vec::new() }
+    }
+    fn pair(s: &DMatrix<C64>, c: usize) -> Self {
+        Basis { d: s.ncols(), re: Self::pad(s, c, |z| z.re), im: Self::pad(s, c, |z| z.im) }
+    }
+    fn is_pair(&self) -> bool {
+        !self.im.is_empty()
     }
 }
 
-/// The iterate in real arithmetic: `X_r` (column-major, n x n) and `Y = X_r⁻¹` stored
-/// transposed, so that row k of `Y` is the contiguous column k of `yt`. A conjugate pair
-/// `x, x̄` of the complex eigenvector matrix is the real column pair `(Re x, Im x)`; since
-/// `[x, x̄] = [u, v] [[1, 1], [i, −i]]`, `|det X| = 2^(pairs) |det X_r|` and the |det X| ascent
-/// runs on `X_r` without any complex n x n arithmetic.
+/// The iterate in real arithmetic: `X_r` (column-major, n columns of `c` chunks) and
+/// `Y = X_r⁻¹` stored transposed, so that row k of `Y` is the contiguous column k of `yt` (also
+/// `c` chunks). A conjugate pair `x, x̄` of the complex eigenvector matrix is the real column pair
+/// `(Re x, Im x)`; since `[x, x̄] = [u, v] [[1, 1], [i, −i]]`, `|det X| = 2^(pairs) |det X_r|` and
+/// the |det X| ascent runs on `X_r` without any complex n x n arithmetic.
+///
+/// Padding: a column is `n` entries rounded up to a multiple of 4, stored as 4-lane vectors;
+/// every entry past row `n` of `x`, `yt`, the bases and the work vectors is zero and stays zero
+/// (every update is a combination of padded vectors), so each dot product and update is a whole
+/// number of vector operations. For `n ≤ 16` the column steps are compiled once per chunk count
+/// (the const parameter `C` of the kernels below, 0 = run-time length), which lets the compiler
+/// unroll them completely.
 struct Workspace {
     /// Column steps are over-relaxed by [`OVER_RELAXATION`] until a sweep stalls.
     over_relax: bool,
     n: usize,
-    x: Vec<f64>,
-    yt: Vec<f64>,
+    /// Chunks per column.
+    c: usize,
+    x: Vec<V>,
+    yt: Vec<V>,
     lu: Vec<f64>,
-    old: Vec<f64>,
+    inv: Vec<f64>,
+    old: Vec<V>,
     interval: usize,
     until_refresh: usize,
-    row_a: Vec<f64>,
-    row_b: Vec<f64>,
-    du: Vec<f64>,
-    dv: Vec<f64>,
-    c: Vec<C64>,
+    row_a: Vec<V>,
+    row_b: Vec<V>,
+    du: Vec<V>,
+    dv: Vec<V>,
+    cf: Vec<C64>,
     t: Vec<C64>,
     p: Vec<C64>,
     q: Vec<C64>,
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    // Four accumulators: independent chains let the compiler vectorize.
-    let mut s = [0.0; 4];
-    let ca = a.chunks_exact(4);
-    let cb = b.chunks_exact(4);
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
-            s[k] += x[k] * y[k];
-        }
+/// `a · b` over the first `C` chunks (`C > 0`) or over all of `a` (`C = 0`), reduced as
+/// `(s0 + s1) + (s2 + s3)` from one 4-lane accumulator.
+#[inline(always)]
+fn dot<const C: usize>(a: &[V], b: &[V]) -> f64 {
+    let (a, b) = if C == 0 { (a, &b[..a.len()]) } else { (&a[..C], &b[..C]) };
+    let mut s = V::ZERO;
+    for (x, y) in a.iter().zip(b) {
+        s += *x * *y;
     }
-    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        t += x * y;
-    }
-    t
+    s.reduce_add()
 }
 
-fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+/// `y += alpha x` over the first `C` chunks (`C > 0`) or over all of `y` (`C = 0`).
+#[inline(always)]
+fn axpy<const C: usize>(alpha: f64, x: &[V], y: &mut [V]) {
+    let (x, y) = if C == 0 { (&x[..y.len()], y) } else { (&x[..C], &mut y[..C]) };
+    let al = V::splat(alpha);
     for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += alpha * xi;
+        *yi += al * *xi;
     }
+}
+
+/// Number of 4-entry chunks of a padded column of length `n`.
+fn chunks(n: usize) -> usize {
+    n.div_ceil(4)
 }
 
 impl Workspace {
     fn new(n: usize, d: usize) -> Self {
+        let c = chunks(n);
         Workspace {
             over_relax: true,
             n,
-            x: vec![0.0; n * n],
-            yt: vec![0.0; n * n],
+            c,
+            x: vec![V::ZERO; n * c],
+            yt: vec![V::ZERO; n * c],
             lu: vec![0.0; n * n],
-            old: vec![0.0; n * n],
+            inv: vec![0.0; n * n],
+            old: vec![V::ZERO; n * c],
             interval: 1,
             until_refresh: 0,
-            row_a: vec![0.0; n],
-            row_b: vec![0.0; n],
-            du: vec![0.0; n],
-            dv: vec![0.0; n],
-            c: vec![ZERO; d],
+            row_a: vec![V::ZERO; c],
+            row_b: vec![V::ZERO; c],
+            du: vec![V::ZERO; c],
+            dv: vec![V::ZERO; c],
+            cf: vec![ZERO; d],
             t: vec![ZERO; d],
             p: vec![ZERO; d],
             q: vec![ZERO; d],
         }
+    }
+
+    /// `X_r` as an n x n column-major matrix (padding dropped).
+    fn unpadded(&self, x: &[V]) -> DMatrix<f64> {
+        let ld = 4 * self.c;
+        let flat: &[f64] = bytemuck::cast_slice(x);
+        DMatrix::from_fn(self.n, self.n, |i, j| flat[j * ld + i])
+    }
+
+    /// One sweep over every update unit (first column, basis); returns `ln` of the |det X| gain.
+    fn sweep(&mut self, bases: &[Basis], units: &[(usize, usize)]) -> f64 {
+        match self.c {
+            1 => self.sweep_with::<1>(bases, units),
+            2 => self.sweep_with::<2>(bases, units),
+            3 => self.sweep_with::<3>(bases, units),
+            4 => self.sweep_with::<4>(bases, units),
+            _ => self.sweep_with::<0>(bases, units),
+        }
+    }
+
+    fn sweep_with<const C: usize>(&mut self, bases: &[Basis], units: &[(usize, usize)]) -> f64 {
+        let mut log_gain = 0.0;
+        for &(j, item) in units {
+            let s = &bases[item];
+            log_gain += if s.is_pair() {
+                self.update_pair::<C>(&s.re, &s.im, s.d, j)
+            } else {
+                self.update_real::<C>(&s.re, s.d, j)
+            };
+        }
+        log_gain
     }
 
     /// Refreshes `yt` when due; the drift of the updated inverse against the recomputed one
@@ -399,8 +461,9 @@ impl Workspace {
         if !self.refresh_inverse() {
             return false;
         }
-        let scale = self.yt.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let drift = self.old.iter().zip(&self.yt).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        let (yt, old): (&[f64], &[f64]) = (bytemuck::cast_slice(&self.yt), bytemuck::cast_slice(&self.old));
+        let scale = yt.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let drift = old.iter().zip(yt).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
         self.interval = if drift <= 1e-10 * scale { (4 * self.interval).min(16) } else { 1 };
         self.until_refresh = self.interval - 1;
         true
@@ -410,51 +473,58 @@ impl Workspace {
     /// n ≤ 16) on `X_rᵀ` with identity right-hand sides; false when X_r is singular to working
     /// precision.
     fn refresh_inverse(&mut self) -> bool {
-        let n = self.n;
+        let (n, ld) = (self.n, 4 * self.c);
+        let x: &[f64] = bytemuck::cast_slice(&self.x);
         for i in 0..n {
             for j in 0..n {
-                self.lu[j * n + i] = self.x[i * n + j];
+                self.lu[j * n + i] = x[i * ld + j];
             }
         }
-        self.yt.iter_mut().for_each(|v| *v = 0.0);
+        self.inv.iter_mut().for_each(|v| *v = 0.0);
         for c in 0..n {
-            self.yt[c * n + c] = 1.0;
+            self.inv[c * n + c] = 1.0;
         }
-        crate::lu_blocked::solve_in_place(&mut self.lu, n, &mut self.yt)
-            && self.yt.iter().all(|v| v.is_finite())
+        if !crate::lu_blocked::solve_in_place(&mut self.lu, n, &mut self.inv)
+            || !self.inv.iter().all(|v| v.is_finite())
+        {
+            return false;
+        }
+        let yt: &mut [f64] = bytemuck::cast_slice_mut(&mut self.yt);
+        for k in 0..n {
+            yt[k * ld..k * ld + n].copy_from_slice(&self.inv[k * n..(k + 1) * n]);
+        }
+        true
     }
 
     /// Sherman–Morrison after column j of X_r changed by `du` (kept in `self.du`); `den` is
     /// `1 + Y_j · du`. Rows k ≠ j: `Y_k −= (Y_k · du / den) Y_j`; row j: `Y_j /= den`.
-    fn rank_one(&mut self, j: usize, den: f64) {
-        let n = self.n;
-        for k in 0..n {
+    #[inline(always)]
+    fn rank_one<const C: usize>(&mut self, j: usize, den: f64) {
+        let inv = 1.0 / den;
+        for (k, row) in self.yt.chunks_exact_mut(self.c).enumerate() {
             if k == j {
+                let dv = V::splat(den);
+                for v in row.iter_mut() {
+                    *v /= dv;
+                }
                 continue;
             }
-            let col = &mut self.yt[k * n..(k + 1) * n];
-            let s = dot(col, &self.du);
-            if s != 0.0 {
-                axpy(-s / den, &self.row_a, col);
-            }
-        }
-        for v in &mut self.yt[j * n..(j + 1) * n] {
-            *v /= den;
+            let s = dot::<C>(row, &self.du);
+            axpy::<C>(-s * inv, &self.row_a, row);
         }
     }
 
     /// KNV0 step for the real pole at column j: the admissible unit vector that maximizes
     /// |det X_r| with the other columns fixed. Returns `ln` of the determinant gain.
-    fn update_real(&mut self, s: &DMatrix<f64>, j: usize) -> f64 {
-        let n = self.n;
-        let d = s.ncols();
-        self.row_a.copy_from_slice(&self.yt[j * n..(j + 1) * n]);
-        let sl = s.as_slice();
+    #[inline(always)]
+    fn update_real<const C: usize>(&mut self, sl: &[V], d: usize, j: usize) -> f64 {
+        let c = self.c;
+        self.row_a.copy_from_slice(&self.yt[j * c..(j + 1) * c]);
         // y = Y_j is orthogonal to every other column; x = S Sᵀ y / ‖Sᵀ y‖ and the gain is ‖Sᵀ y‖.
         let mut cn2 = 0.0;
         for k in 0..d {
-            let ck = dot(&sl[k * n..(k + 1) * n], &self.row_a);
-            self.c[k] = C64::new(ck, 0.0);
+            let ck = dot::<C>(&sl[k * c..(k + 1) * c], &self.row_a);
+            self.cf[k] = C64::new(ck, 0.0);
             cn2 += ck * ck;
         }
         let cn = cn2.sqrt();
@@ -462,58 +532,60 @@ impl Workspace {
         if !(cn > 1.0 + 4.0 * f64::EPSILON) || !cn.is_finite() {
             return 0.0;
         }
-        self.du.iter_mut().for_each(|v| *v = 0.0);
+        self.du.iter_mut().for_each(|v| *v = V::ZERO);
         for k in 0..d {
-            axpy(self.c[k].re / cn, &sl[k * n..(k + 1) * n], &mut self.du);
+            axpy::<C>(self.cf[k].re / cn, &sl[k * c..(k + 1) * c], &mut self.du);
         }
-        let col = &mut self.x[j * n..(j + 1) * n];
+        let col = &mut self.x[j * c..(j + 1) * c];
         if self.over_relax {
             // Over-relaxation: go past the column optimum x* along x* − x_old, as long as
             // |det X| still grows (y·x_old = 1, y·x* = ‖Sᵀ y‖).
             let w = OVER_RELAXATION;
-            for i in 0..n {
-                self.dv[i] = (1.0 + w) * self.du[i] - w * col[i];
+            let (wp, wv) = (V::splat(1.0 + w), V::splat(w));
+            for ((t, u), x) in self.dv.iter_mut().zip(&self.du).zip(col.iter()) {
+                *t = wp * *u - wv * *x;
             }
-            let nt = dot(&self.dv, &self.dv).sqrt();
+            let nt = dot::<C>(&self.dv, &self.dv).sqrt();
             let g = ((1.0 + w) * cn - w) / nt;
             if g > 1.0 + 4.0 * f64::EPSILON && nt.is_finite() {
                 std::mem::swap(&mut self.du, &mut self.dv);
             }
         }
-        let nrm = dot(&self.du, &self.du).sqrt();
+        let nrm = dot::<C>(&self.du, &self.du).sqrt();
         if !(nrm > 0.0) {
             return 0.0;
         }
-        for i in 0..n {
-            let new = self.du[i] / nrm;
-            self.du[i] = new - col[i];
-            col[i] = new;
+        let inv = V::splat(1.0 / nrm);
+        for (u, x) in self.du.iter_mut().zip(col.iter_mut()) {
+            let new = *u * inv;
+            *u = new - *x;
+            *x = new;
         }
-        let den = 1.0 + dot(&self.row_a, &self.du);
+        let den = 1.0 + dot::<C>(&self.row_a, &self.du);
         if !(den.abs() > 1.0) {
             // Cannot happen in exact arithmetic (den = ‖Sᵀ y‖ > 1); undo and skip.
-            for i in 0..n {
-                col[i] -= self.du[i];
+            for (x, u) in col.iter_mut().zip(&self.du) {
+                *x -= *u;
             }
             return 0.0;
         }
-        self.rank_one(j, den);
+        self.rank_one::<C>(j, den);
         den.abs().ln()
     }
 
     /// Over-relaxation of a pair step: `c ← normalize((1 + ω) c* − ω c_old)` with the phase of
     /// `c*` aligned to the current coordinates `c_old = Sᴴ x_old`, kept only if the determinant
     /// ratio `Im(conj(a·x) b·x)` still exceeds 1 (the current column gives exactly 1).
-    fn over_relax_pair(&mut self, sr: &[f64], si: &[f64], j: usize) {
-        let n = self.n;
-        let d = self.c.len().min(sr.len() / n.max(1));
-        let (u, v) = (&self.x[j * n..(j + 1) * n], &self.x[(j + 1) * n..(j + 2) * n]);
+    #[inline(always)]
+    fn over_relax_pair<const C: usize>(&mut self, sr: &[V], si: &[V], d: usize, j: usize) {
+        let c = self.c;
+        let (u, v) = (&self.x[j * c..(j + 1) * c], &self.x[(j + 1) * c..(j + 2) * c]);
         let mut z = ZERO;
         for k in 0..d {
-            let (cr, ci) = (&sr[k * n..(k + 1) * n], &si[k * n..(k + 1) * n]);
-            let old = C64::new(dot(cr, u) + dot(ci, v), dot(cr, v) - dot(ci, u));
+            let (cr, ci) = (&sr[k * c..(k + 1) * c], &si[k * c..(k + 1) * c]);
+            let old = C64::new(dot::<C>(cr, u) + dot::<C>(ci, v), dot::<C>(cr, v) - dot::<C>(ci, u));
             self.t[k] = old;
-            z += old.conj() * self.c[k];
+            z += old.conj() * self.cf[k];
         }
         let zn = z.norm();
         if !(zn > 0.0) {
@@ -523,7 +595,7 @@ impl Workspace {
         let w = OVER_RELAXATION;
         let mut nt2 = 0.0;
         for k in 0..d {
-            let t = self.c[k] * phase * (1.0 + w) - self.t[k] * w;
+            let t = self.cf[k] * phase * (1.0 + w) - self.t[k] * w;
             self.t[k] = t;
             nt2 += t.norm_sqr();
         }
@@ -538,7 +610,7 @@ impl Workspace {
             bx += self.q[k].conj() * self.t[k];
         }
         if (ax.conj() * bx).im > 1.0 + 4.0 * f64::EPSILON {
-            self.c[..d].copy_from_slice(&self.t[..d]);
+            self.cf[..d].copy_from_slice(&self.t[..d]);
         }
     }
 
@@ -547,18 +619,17 @@ impl Workspace {
     /// `Im(conj(aᵀ S c) · bᵀ S c) = cᴴ H c`, `H = (f gᴴ − g fᴴ) / 2i`, `f = conj(Sᵀ a)`,
     /// `g = conj(Sᵀ b)`: a rank-2 Hermitian form whose extreme eigenvector (a 2x2 problem in
     /// span(f, g)) is the exact maximizer. Returns `ln` of the gain.
-    fn update_pair(&mut self, sre: &DMatrix<f64>, sim: &DMatrix<f64>, j: usize) -> f64 {
-        let n = self.n;
-        let d = sre.ncols();
-        self.row_a.copy_from_slice(&self.yt[j * n..(j + 1) * n]);
-        self.row_b.copy_from_slice(&self.yt[(j + 1) * n..(j + 2) * n]);
-        let (sr, si) = (sre.as_slice(), sim.as_slice());
+    #[inline(always)]
+    fn update_pair<const C: usize>(&mut self, sr: &[V], si: &[V], d: usize, j: usize) -> f64 {
+        let c = self.c;
+        self.row_a.copy_from_slice(&self.yt[j * c..(j + 1) * c]);
+        self.row_b.copy_from_slice(&self.yt[(j + 1) * c..(j + 2) * c]);
         let mut nf2 = 0.0;
         for k in 0..d {
-            let (cr, ci) = (&sr[k * n..(k + 1) * n], &si[k * n..(k + 1) * n]);
+            let (cr, ci) = (&sr[k * c..(k + 1) * c], &si[k * c..(k + 1) * c]);
             // f = conj(Sᵀ a), g = conj(Sᵀ b).
-            self.p[k] = C64::new(dot(cr, &self.row_a), -dot(ci, &self.row_a));
-            self.q[k] = C64::new(dot(cr, &self.row_b), -dot(ci, &self.row_b));
+            self.p[k] = C64::new(dot::<C>(cr, &self.row_a), -dot::<C>(ci, &self.row_a));
+            self.q[k] = C64::new(dot::<C>(cr, &self.row_b), -dot::<C>(ci, &self.row_b));
             nf2 += self.p[k].norm_sqr();
         }
         let nf = nf2.sqrt();
@@ -593,32 +664,33 @@ impl Workspace {
         for k in 0..d {
             let e1 = self.p[k] / nf;
             let e2 = if v2 == ZERO { ZERO } else { (self.q[k] - e1 * g1) / g2 };
-            self.c[k] = v1 * e1 + v2 * e2;
+            self.cf[k] = v1 * e1 + v2 * e2;
         }
         if self.over_relax && mu > 0.0 {
-            self.over_relax_pair(sr, si, j);
+            self.over_relax_pair::<C>(sr, si, d, j);
         }
         // x = S c: u = S_re c_re − S_im c_im, v = S_re c_im + S_im c_re.
-        self.du.iter_mut().for_each(|v| *v = 0.0);
-        self.dv.iter_mut().for_each(|v| *v = 0.0);
+        self.du.iter_mut().for_each(|v| *v = V::ZERO);
+        self.dv.iter_mut().for_each(|v| *v = V::ZERO);
         for k in 0..d {
-            let (cr, ci) = (&sr[k * n..(k + 1) * n], &si[k * n..(k + 1) * n]);
-            let ck = self.c[k];
-            axpy(ck.re, cr, &mut self.du);
-            axpy(-ck.im, ci, &mut self.du);
-            axpy(ck.im, cr, &mut self.dv);
-            axpy(ck.re, ci, &mut self.dv);
+            let (cr, ci) = (&sr[k * c..(k + 1) * c], &si[k * c..(k + 1) * c]);
+            let ck = self.cf[k];
+            axpy::<C>(ck.re, cr, &mut self.du);
+            axpy::<C>(-ck.im, ci, &mut self.du);
+            axpy::<C>(ck.im, cr, &mut self.dv);
+            axpy::<C>(ck.re, ci, &mut self.dv);
         }
-        let nrm = (dot(&self.du, &self.du) + dot(&self.dv, &self.dv)).sqrt();
+        let nrm = (dot::<C>(&self.du, &self.du) + dot::<C>(&self.dv, &self.dv)).sqrt();
         if !(nrm > 0.0) {
             return 0.0;
         }
+        let inv = V::splat(1.0 / nrm);
         {
-            let (left, right) = self.x.split_at_mut((j + 1) * n);
-            let cu = &mut left[j * n..];
-            let cv = &mut right[..n];
-            for i in 0..n {
-                let (nu, nv) = (self.du[i] / nrm, self.dv[i] / nrm);
+            let (left, right) = self.x.split_at_mut((j + 1) * c);
+            let cu = &mut left[j * c..];
+            let cv = &mut right[..c];
+            for i in 0..c {
+                let (nu, nv) = (self.du[i] * inv, self.dv[i] * inv);
                 self.du[i] = nu - cu[i];
                 self.dv[i] = nv - cv[i];
                 cu[i] = nu;
@@ -626,38 +698,39 @@ impl Workspace {
             }
         }
         // Woodbury: C = I + [a; b] [du, dv]; Y_k −= [Y_k·du, Y_k·dv] C⁻¹ [a; b]; rows j, j+1 ← C⁻¹ [a; b].
-        let c11 = 1.0 + dot(&self.row_a, &self.du);
-        let c12 = dot(&self.row_a, &self.dv);
-        let c21 = dot(&self.row_b, &self.du);
-        let c22 = 1.0 + dot(&self.row_b, &self.dv);
+        let c11 = 1.0 + dot::<C>(&self.row_a, &self.du);
+        let c12 = dot::<C>(&self.row_a, &self.dv);
+        let c21 = dot::<C>(&self.row_b, &self.du);
+        let c22 = 1.0 + dot::<C>(&self.row_b, &self.dv);
         let det = c11 * c22 - c12 * c21;
         if !(det.abs() > 1.0) || !det.is_finite() {
             // Cannot happen in exact arithmetic (|det| = |μ| > 1); undo and skip.
-            let (left, right) = self.x.split_at_mut((j + 1) * n);
-            for i in 0..n {
-                left[j * n + i] -= self.du[i];
+            let (left, right) = self.x.split_at_mut((j + 1) * c);
+            for i in 0..c {
+                left[j * c + i] -= self.du[i];
                 right[i] -= self.dv[i];
             }
             return 0.0;
         }
         let (i11, i12, i21, i22) = (c22 / det, -c12 / det, -c21 / det, c11 / det);
-        for k in 0..n {
+        let m = if C == 0 { c } else { C };
+        for (k, row) in self.yt.chunks_exact_mut(c).enumerate() {
             if k == j || k == j + 1 {
                 continue;
             }
-            let col = &mut self.yt[k * n..(k + 1) * n];
-            let s1 = dot(col, &self.du);
-            let s2 = dot(col, &self.dv);
-            let w1 = s1 * i11 + s2 * i21;
-            let w2 = s1 * i12 + s2 * i22;
-            for i in 0..n {
-                col[i] -= w1 * self.row_a[i] + w2 * self.row_b[i];
+            let s1 = dot::<C>(row, &self.du);
+            let s2 = dot::<C>(row, &self.dv);
+            let w1 = V::splat(s1 * i11 + s2 * i21);
+            let w2 = V::splat(s1 * i12 + s2 * i22);
+            for ((y, a), b) in row[..m].iter_mut().zip(&self.row_a[..m]).zip(&self.row_b[..m]) {
+                *y -= w1 * *a + w2 * *b;
             }
         }
-        let (left, right) = self.yt.split_at_mut((j + 1) * n);
-        let ra = &mut left[j * n..];
-        let rb = &mut right[..n];
-        for i in 0..n {
+        let (left, right) = self.yt.split_at_mut((j + 1) * c);
+        let ra = &mut left[j * c..];
+        let rb = &mut right[..c];
+        let (i11, i12, i21, i22) = (V::splat(i11), V::splat(i12), V::splat(i21), V::splat(i22));
+        for i in 0..c {
             let (a, b) = (self.row_a[i], self.row_b[i]);
             ra[i] = i11 * a + i12 * b;
             rb[i] = i21 * a + i22 * b;
@@ -918,10 +991,10 @@ fn null_space_svd<T: ComplexField<RealField = f64> + Copy>(
     Ok(DMatrix::from_fn(n, d, |i, k| vt[(order[first + k], i)].conjugate()))
 }
 
-/// Starting eigenvectors, written into `x` (column-major X_r): the normalized sum of the basis
-/// vectors for the first occurrence of a pole, basis vector k for its k-th repetition;
+/// Starting eigenvectors, written into `x` (X_r, columns of `ld` chunks): the normalized sum of
+/// the basis vectors for the first occurrence of a pole, basis vector k for its k-th repetition;
 /// `attempt > 0` mixes in fixed pseudo-random weights in case the plain start is singular.
-fn initial_vectors(items: &[PoleItem], bases: &[Basis], n: usize, attempt: usize, x: &mut [f64]) {
+fn initial_vectors(items: &[PoleItem], bases: &[Basis], ld: usize, attempt: usize, x: &mut [V]) {
     let mut j = 0;
     let mut state: u64 = 0x2545F4914F6CDD1D ^ (attempt as u64);
     let mut next = || {
@@ -932,7 +1005,8 @@ fn initial_vectors(items: &[PoleItem], bases: &[Basis], n: usize, attempt: usize
     };
     for (i, it) in items.iter().enumerate() {
         let occurrence = (0..i).filter(|&k| items[k] == *it).count();
-        let d = bases[i].dim();
+        let s = &bases[i];
+        let d = s.d;
         let weights: Vec<f64> = (0..d)
             .map(|k| {
                 if attempt == 0 {
@@ -946,34 +1020,21 @@ fn initial_vectors(items: &[PoleItem], bases: &[Basis], n: usize, attempt: usize
                 }
             })
             .collect();
-        match &bases[i] {
-            Basis::Real(s) => {
-                let col = &mut x[j * n..(j + 1) * n];
-                col.iter_mut().for_each(|v| *v = 0.0);
-                for (k, w) in weights.iter().enumerate() {
-                    axpy(*w, &s.as_slice()[k * n..(k + 1) * n], col);
-                }
-                let nrm = dot(col, col).sqrt();
-                if nrm > 0.0 {
-                    col.iter_mut().for_each(|v| *v /= nrm);
-                }
-                j += 1;
-            }
-            Basis::Pair { re, im } => {
-                let (cu, cv) = x[j * n..(j + 2) * n].split_at_mut(n);
-                cu.iter_mut().for_each(|v| *v = 0.0);
-                cv.iter_mut().for_each(|v| *v = 0.0);
-                for (k, w) in weights.iter().enumerate() {
-                    axpy(*w, &re.as_slice()[k * n..(k + 1) * n], cu);
-                    axpy(*w, &im.as_slice()[k * n..(k + 1) * n], cv);
-                }
-                let nrm = (dot(cu, cu) + dot(cv, cv)).sqrt();
-                if nrm > 0.0 {
-                    cu.iter_mut().for_each(|v| *v /= nrm);
-                    cv.iter_mut().for_each(|v| *v /= nrm);
-                }
-                j += 2;
+        let width = if s.is_pair() { 2 } else { 1 };
+        let block = &mut x[j * ld..(j + width) * ld];
+        block.iter_mut().for_each(|v| *v = V::ZERO);
+        let (cu, cv) = block.split_at_mut(ld);
+        for (k, w) in weights.iter().enumerate() {
+            axpy::<0>(*w, &s.re[k * ld..(k + 1) * ld], cu);
+            if s.is_pair() {
+                axpy::<0>(*w, &s.im[k * ld..(k + 1) * ld], cv);
             }
         }
+        let nrm = (dot::<0>(cu, cu) + dot::<0>(cv, cv)).sqrt();
+        if nrm > 0.0 {
+            let inv = V::splat(nrm);
+            block.iter_mut().for_each(|v| *v /= inv);
+        }
+        j += width;
     }
 }
