@@ -122,6 +122,7 @@ pub(crate) fn place_robust(
     // Admissible subspaces, one per item (a repeated item shares the basis of its first
     // occurrence). Real poles get real bases, pairs `S = S_re + i S_im` with `Sᴴ S = I`.
     let nchunks = chunks(n);
+    let mut solver = RealBasisSolver::new(&h, &f);
     let mut bases: Vec<Basis> = Vec::with_capacity(items.len());
     for (i, it) in items.iter().enumerate() {
         if let Some(j) = (0..i).find(|&j| items[j] == *it) {
@@ -130,7 +131,7 @@ pub(crate) fn place_robust(
             continue;
         }
         let b = match *it {
-            PoleItem::Real(x) => Basis::real(&admissible_basis_real(&h, &f, x)?, nchunks),
+            PoleItem::Real(x) => Basis::real(&admissible_basis_real(&mut solver, &h, &f, x)?, nchunks),
             PoleItem::Pair(c) => Basis::pair(&admissible_basis(&h, &f, c)?, nchunks),
         };
         bases.push(b);
@@ -783,21 +784,178 @@ fn admissible_basis(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: C64) -> Result<D
 }
 
 /// [`admissible_basis`] for a real pole, in real arithmetic (the subspace is real).
-fn admissible_basis_real(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: f64) -> Result<DMatrix<f64>> {
+fn admissible_basis_real(
+    solver: &mut RealBasisSolver,
+    h: &DMatrix<f64>,
+    f: &DMatrix<f64>,
+    lambda: f64,
+) -> Result<DMatrix<f64>> {
     let nc = h.nrows();
     let r = f.ncols();
     let n = nc + r;
-    match hessenberg_solve(h, lambda, -f) {
-        Some(w) => {
-            let mut m = DMatrix::zeros(n, r);
-            m.rows_mut(0, nc).copy_from(&w);
-            for k in 0..r {
-                m[(nc + k, k)] = 1.0;
-            }
-            Ok(orthonormalize(m))
+    if solver.solve(lambda) {
+        if let Some(q) = solver.cholesky_qr() {
+            return Ok(q);
         }
-        // The SVD null space is orthonormal already.
-        None => null_space_svd(h, f, lambda),
+        let mut m = DMatrix::zeros(n, r);
+        for k in 0..r {
+            for i in 0..nc {
+                m[(i, k)] = solver.w[i * r + k];
+            }
+            m[(nc + k, k)] = 1.0;
+        }
+        return Ok(gram_schmidt_twice(m));
+    }
+    // The SVD null space is orthonormal already.
+    null_space_svd(h, f, lambda)
+}
+
+/// The real-pole admissible bases `orth([W; I])`, `W = −(H − λI)⁻¹ F`, in flat row-major
+/// storage with the matrices copied once for all poles. The same operations in the same order as
+/// the generic [`hessenberg_solve`] and [`cholesky_qr`] (so the same bits), without their
+/// per-entry index arithmetic.
+struct RealBasisSolver {
+    nc: usize,
+    r: usize,
+    /// `H`, row-major.
+    h: Vec<f64>,
+    /// `−F`, row-major.
+    rhs: Vec<f64>,
+    /// Upper bound of `max |H_ij|`.
+    hmax: f64,
+    m: Vec<f64>,
+    /// The solution `W`, row-major nc x r.
+    w: Vec<f64>,
+    l: Vec<f64>,
+}
+
+impl RealBasisSolver {
+    fn new(h: &DMatrix<f64>, f: &DMatrix<f64>) -> Self {
+        let nc = h.nrows();
+        let r = f.ncols();
+        RealBasisSolver {
+            nc,
+            r,
+            h: (0..nc * nc).map(|k| h[(k / nc, k % nc)]).collect(),
+            rhs: (0..nc * r).map(|k| -f[(k / r, k % r)]).collect(),
+            hmax: h.iter().fold(0.0_f64, |acc, v| acc.max(v.abs())),
+            m: vec![0.0; nc * nc],
+            w: vec![0.0; nc * r],
+            l: vec![0.0; r * r],
+        }
+    }
+
+    /// `(H − λI) W = −F` by Gaussian elimination with adjacent-row partial pivoting; false when a
+    /// pivot is negligible against `‖H − λI‖` (see [`hessenberg_solve`]).
+    fn solve(&mut self, lambda: f64) -> bool {
+        let (n, nr) = (self.nc, self.r);
+        self.m.copy_from_slice(&self.h);
+        for i in 0..n {
+            self.m[i * n + i] -= lambda;
+        }
+        self.w.copy_from_slice(&self.rhs);
+        let scale = self.hmax + lambda.abs();
+        let tiny = (n as f64) * f64::EPSILON * scale.max(f64::MIN_POSITIVE) * 4.0;
+        let (m, b) = (&mut self.m, &mut self.w);
+        for k in 0..n.saturating_sub(1) {
+            let (upper, lower) = m.split_at_mut((k + 1) * n);
+            let (rk, rk1) = (&mut upper[k * n..], &mut lower[..n]);
+            let (bu, bl) = b.split_at_mut((k + 1) * nr);
+            let (bk, bk1) = (&mut bu[k * nr..], &mut bl[..nr]);
+            if rk1[k].abs() > rk[k].abs() {
+                rk[k..].swap_with_slice(&mut rk1[k..]);
+                bk.swap_with_slice(bk1);
+            }
+            let piv = rk[k];
+            if piv.abs() <= tiny {
+                return false;
+            }
+            let l = rk1[k] / piv;
+            if l != 0.0 {
+                for (x, y) in rk1[k..].iter_mut().zip(&rk[k..]) {
+                    *x -= l * *y;
+                }
+                for (x, y) in bk1.iter_mut().zip(bk.iter()) {
+                    *x -= l * *y;
+                }
+            }
+        }
+        if n > 0 && m[n * n - 1].abs() <= tiny {
+            return false;
+        }
+        // Row i: x_i = (b_i − Σ_{k>i} m_ik x_k) / m_ii, the subtractions in decreasing k (the
+        // column-oriented order of `hessenberg_solve`).
+        for i in (0..n).rev() {
+            let (head, done) = b.split_at_mut((i + 1) * nr);
+            let bi = &mut head[i * nr..];
+            for k in (i + 1..n).rev() {
+                let mik = m[i * n + k];
+                for (x, y) in bi.iter_mut().zip(&done[(k - i - 1) * nr..(k - i) * nr]) {
+                    *x -= mik * *y;
+                }
+            }
+            let d = m[i * n + i];
+            bi.iter_mut().for_each(|x| *x /= d);
+        }
+        b.iter().all(|v| v.is_finite())
+    }
+
+    /// Cholesky QR of `[W; I]` (see [`cholesky_qr`]): `G = I + WᵀW = L Lᵀ`, `Q = [W; I] L⁻ᵀ`;
+    /// `None` when `G` is too ill-conditioned for it.
+    fn cholesky_qr(&mut self) -> Option<DMatrix<f64>> {
+        let (nc, r) = (self.nc, self.r);
+        let w = &self.w;
+        let l = &mut self.l;
+        let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
+        for j in 0..r {
+            for i in j..r {
+                let mut s = 0.0;
+                for row in w.chunks_exact(r) {
+                    s += row[i] * row[j];
+                }
+                if i == j {
+                    s += 1.0;
+                }
+                for k in 0..j {
+                    s -= l[i * r + k] * l[j * r + k];
+                }
+                if i == j {
+                    if !(s > 0.0) || !s.is_finite() {
+                        return None;
+                    }
+                    let d = s.sqrt();
+                    dmin = dmin.min(d);
+                    dmax = dmax.max(d);
+                    l[j * r + j] = d;
+                } else {
+                    l[i * r + j] = s / l[j * r + j];
+                }
+            }
+        }
+        if !(dmax <= 1e2 * dmin) {
+            return None;
+        }
+        // q_j = (m_j − Σ_{k<j} q_k L_jk) / L_jj, column by column.
+        let n = nc + r;
+        let mut q = DMatrix::<f64>::zeros(n, r);
+        let qd = q.as_mut_slice();
+        for j in 0..r {
+            let (done, rest) = qd.split_at_mut(j * n);
+            let v = &mut rest[..n];
+            for i in 0..nc {
+                v[i] = w[i * r + j];
+            }
+            v[nc + j] = 1.0;
+            for (k, qk) in done.chunks_exact(n).enumerate() {
+                let c = l[j * r + k];
+                for (vi, qi) in v.iter_mut().zip(qk) {
+                    *vi -= *qi * c;
+                }
+            }
+            let inv = 1.0 / l[j * r + j];
+            v.iter_mut().for_each(|z| *z *= inv);
+        }
+        Some(q)
     }
 }
 
