@@ -502,6 +502,8 @@ impl Workspace {
     #[inline(always)]
     fn rank_one<const C: usize>(&mut self, j: usize, den: f64) {
         let inv = 1.0 / den;
+        // Local borrows: the loop must not reload the vectors' pointers and lengths per row.
+        let (du, ra) = (&self.du[..], &self.row_a[..]);
         for (k, row) in self.yt.chunks_exact_mut(self.c).enumerate() {
             if k == j {
                 let dv = V::splat(den);
@@ -510,8 +512,8 @@ impl Workspace {
                 }
                 continue;
             }
-            let s = dot::<C>(row, &self.du);
-            axpy::<C>(-s * inv, &self.row_a, row);
+            let s = dot::<C>(row, du);
+            axpy::<C>(-s * inv, ra, row);
         }
     }
 
@@ -523,8 +525,9 @@ impl Workspace {
         self.row_a.copy_from_slice(&self.yt[j * c..(j + 1) * c]);
         // y = Y_j is orthogonal to every other column; x = S Sᵀ y / ‖Sᵀ y‖ and the gain is ‖Sᵀ y‖.
         let mut cn2 = 0.0;
-        for k in 0..d {
-            let ck = dot::<C>(&sl[k * c..(k + 1) * c], &self.row_a);
+        let ra = &self.row_a[..];
+        for (k, sk) in sl.chunks_exact(c).take(d).enumerate() {
+            let ck = dot::<C>(sk, ra);
             self.cf[k] = C64::new(ck, 0.0);
             cn2 += ck * ck;
         }
@@ -534,8 +537,9 @@ impl Workspace {
             return 0.0;
         }
         self.du.iter_mut().for_each(|v| *v = V::ZERO);
-        for k in 0..d {
-            axpy::<C>(self.cf[k].re / cn, &sl[k * c..(k + 1) * c], &mut self.du);
+        let du = &mut self.du[..];
+        for (ck, sk) in self.cf.iter().zip(sl.chunks_exact(c)).take(d) {
+            axpy::<C>(ck.re / cn, sk, du);
         }
         let col = &mut self.x[j * c..(j + 1) * c];
         if self.over_relax {
@@ -715,15 +719,16 @@ impl Workspace {
         }
         let (i11, i12, i21, i22) = (c22 / det, -c12 / det, -c21 / det, c11 / det);
         let m = if C == 0 { c } else { C };
+        let (du, dv, ra, rb) = (&self.du[..m], &self.dv[..m], &self.row_a[..m], &self.row_b[..m]);
         for (k, row) in self.yt.chunks_exact_mut(c).enumerate() {
             if k == j || k == j + 1 {
                 continue;
             }
-            let s1 = dot::<C>(row, &self.du);
-            let s2 = dot::<C>(row, &self.dv);
+            let s1 = dot::<C>(row, du);
+            let s2 = dot::<C>(row, dv);
             let w1 = V::splat(s1 * i11 + s2 * i21);
             let w2 = V::splat(s1 * i12 + s2 * i22);
-            for ((y, a), b) in row[..m].iter_mut().zip(&self.row_a[..m]).zip(&self.row_b[..m]) {
+            for ((y, a), b) in row[..m].iter_mut().zip(ra).zip(rb) {
                 *y -= w1 * *a + w2 * *b;
             }
         }
