@@ -12,10 +12,15 @@ pub(crate) fn match_poles(requested: &[Complex<f64>], achieved: &[Complex<f64>])
     if rows == 0 || cols < rows {
         return (0..rows.min(cols)).collect();
     }
-    let cost = |i: usize, j: usize| {
-        let s = requested[i].norm().max(1.0);
-        (requested[i] - achieved[j]).norm_sqr() / (s * s)
-    };
+    // The cost matrix once (row-major): the Hungarian loop reads each entry O(n) times.
+    let table: Vec<f64> = requested
+        .iter()
+        .flat_map(|r| {
+            let s = r.norm().max(1.0);
+            achieved.iter().map(move |a| (r - a).norm_sqr() / (s * s))
+        })
+        .collect();
+    let cost = |i: usize, j: usize| table[i * cols + j];
     // Jonker–Volgenant style potentials; 1-based sentinel column 0.
     let inf = f64::INFINITY;
     let mut u = vec![0.0; rows + 1];

@@ -252,7 +252,9 @@ pub(crate) fn max_multiplicity(items: &[PoleItem], tol: f64) -> (Complex<f64>, u
     let mut best = (Complex::new(0.0, 0.0), 0);
     for a in items {
         let va = a.value();
-        let count = items.iter().filter(|b| (b.value() - va).norm() <= tol * va.norm().max(1.0)).count();
+        // |b − a| ≤ tol · max(1, |a|), compared squared (no hypot per pair).
+        let bound = tol * tol * va.norm_sqr().max(1.0);
+        let count = items.iter().filter(|b| (b.value() - va).norm_sqr() <= bound).count();
         if count > best.1 {
             best = (va, count);
         }

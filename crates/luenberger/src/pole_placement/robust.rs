@@ -175,7 +175,7 @@ pub(crate) fn place_robust(
     let pair_col: Vec<bool> = (0..n).map(|j| matches!(items[cols[j]], PoleItem::Pair(_))).collect();
     let mut best = Best { x: ws.x.clone(), frob: f64::INFINITY };
     if free {
-        best.offer(&ws, &pair_col);
+        best.offer(&ws, &pair_col, 0.0);
     }
     let mut iterations = 0;
     let mut converged = !free;
@@ -192,7 +192,7 @@ pub(crate) fn place_robust(
                     return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 });
                 }
                 let before = best.frob;
-                best.offer(&ws, &pair_col);
+                best.offer(&ws, &pair_col, 0.0);
                 // κ_F² relative improvement of this sweep.
                 if best.frob < before * (1.0 - 2.0 * options.relative_tolerance) {
                     stale = 0;
@@ -219,7 +219,11 @@ pub(crate) fn place_robust(
         }
     }
     // The final iterate, and the κ_F-best one if that is another: the report's κ₂ decides.
-    let best_is_final = !free || (ws.refresh_inverse() && best.offer(&ws, &pair_col));
+    // When the last measured drift of the updated inverse was negligible (the refresh interval
+    // has grown), that inverse is good enough to rank the final iterate by κ_F; otherwise it is
+    // recomputed first.
+    let best_is_final =
+        !free || ((ws.interval > 1 || ws.refresh_inverse()) && best.offer(&ws, &pair_col, 1e-8));
     if !converged && !kappa_stalled {
         warnings.push(format!(
             "robust iteration not converged within {} sweeps: the last sweep still increased |det X| by {:.1e} (relative tolerance {:.1e})",
@@ -278,14 +282,16 @@ struct Best {
 impl Best {
     /// `ws.yt` must be the inverse of `ws.x`. For a pair, the rows of `X⁻¹` are
     /// `(a ∓ i b) / 2` from rows `a, b` of `X_r⁻¹`, so they weigh 1/2 in `‖X⁻¹‖_F²`.
-    /// Returns whether it was taken.
-    fn offer(&mut self, ws: &Workspace, pair_col: &[bool]) -> bool {
+    /// Returns whether it was taken: when `‖X⁻¹‖_F²` is below the best one's times `1 + slack`
+    /// (the final iterate gets a slack of 1e-8, the accuracy of an updated inverse: a tie at that
+    /// level is not worth a second κ₂ SVD).
+    fn offer(&mut self, ws: &Workspace, pair_col: &[bool], slack: f64) -> bool {
         let mut f = 0.0;
         for (row, &pair) in ws.yt.chunks_exact(ws.c).zip(pair_col) {
             let w = if pair { 0.5 } else { 1.0 };
             f += w * dot::<0>(row, row);
         }
-        if f < self.frob {
+        if f < self.frob * (1.0 + slack) {
             self.frob = f;
             self.x.copy_from_slice(&ws.x);
             true
