@@ -38,8 +38,22 @@ def lesson_dual():
     return ad.T, c.T, np.array([0.3, 0.35, 0.4, 0.45], complex)
 
 
+def panda_dual():
+    """The Panda observer problem of the robot bench (fingers locked, ZOH at 1 ms, joint-position
+    outputs, 14 real poles 0.80..0.93) as the dual (Ad^T, C^T, poles), written by the
+    luenberger-robot example panda_observer_case: the "14-state observer" of issue 3."""
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "panda.json")
+        subprocess.run(["cargo", "run", "--release", "-q", "-p", "luenberger-robot", "--example",
+                        "panda_observer_case", "--", out], cwd=ROOT, check=True, capture_output=True)
+        case = json.load(open(out))[0]
+    p = np.array([complex(re, im) for re, im in case["poles"]])
+    return np.array(case["a"]), np.array(case["b"]), p
+
+
 def problems():
-    out = [("lesson 2-DOF observer (n=4, p=2)",) + lesson_dual()]
+    out = [("lesson 2-DOF observer (n=4, p=2)",) + lesson_dual(),
+           ("Panda observer (n=14, p=7, real poles)",) + panda_dual()]
     for seed, n, m in [(14, 14, 7), (100, 100, 20)]:
         a, b, p = pc.make_case(seed, n, m)
         out.append((f"random n={n}, m={m}", a, b, p))

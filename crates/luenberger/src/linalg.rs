@@ -239,24 +239,44 @@ fn hessenberg_qr(h: &mut [f64], n: usize, max_steps: usize) -> Option<Vec<Comple
                     let zk = r / s;
                     q /= p;
                     r /= p;
-                    for j in k..=nn {
-                        let mut t = h[at(k, j)] + q * h[at(k + 1, j)];
-                        if k != nn - 1 {
-                            t += r * h[at(k + 2, j)];
-                            h[at(k + 2, j)] -= t * zk;
+                    // Rows k, k+1 (and k+2) over columns k..=nn, as contiguous row slices.
+                    let (ku, jn) = (k as usize, nn as usize);
+                    let (top, rest) = h.split_at_mut((ku + 1) * n);
+                    let row_k = &mut top[ku * n + ku..=ku * n + jn];
+                    let (mid, low) = rest.split_at_mut(n);
+                    let row_k1 = &mut mid[ku..=jn];
+                    if k != nn - 1 {
+                        let row_k2 = &mut low[ku..=jn];
+                        for ((a, b), c) in row_k.iter_mut().zip(row_k1.iter_mut()).zip(row_k2.iter_mut()) {
+                            let t = *a + q * *b + r * *c;
+                            *c -= t * zk;
+                            *b -= t * yk;
+                            *a -= t * xk;
                         }
-                        h[at(k + 1, j)] -= t * yk;
-                        h[at(k, j)] -= t * xk;
+                    } else {
+                        for (a, b) in row_k.iter_mut().zip(row_k1.iter_mut()) {
+                            let t = *a + q * *b;
+                            *b -= t * yk;
+                            *a -= t * xk;
+                        }
                     }
                     let last = nn.min(k + 3);
-                    for i in l..=last {
-                        let mut t = xk * h[at(i, k)] + yk * h[at(i, k + 1)];
-                        if k != nn - 1 {
-                            t += zk * h[at(i, k + 2)];
-                            h[at(i, k + 2)] -= t * r;
+                    let (lu, lastu) = (l as usize, last as usize);
+                    if k != nn - 1 {
+                        for row in h[lu * n..(lastu + 1) * n].chunks_exact_mut(n) {
+                            let e = &mut row[ku..ku + 3];
+                            let t = xk * e[0] + yk * e[1] + zk * e[2];
+                            e[2] -= t * r;
+                            e[1] -= t * q;
+                            e[0] -= t;
                         }
-                        h[at(i, k + 1)] -= t * q;
-                        h[at(i, k)] -= t;
+                    } else {
+                        for row in h[lu * n..(lastu + 1) * n].chunks_exact_mut(n) {
+                            let e = &mut row[ku..ku + 2];
+                            let t = xk * e[0] + yk * e[1];
+                            e[1] -= t * q;
+                            e[0] -= t;
+                        }
                     }
                 }
                 k += 1;

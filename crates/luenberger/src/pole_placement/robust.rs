@@ -122,7 +122,8 @@ pub(crate) fn place_robust(
     // Admissible subspaces, one per item (a repeated item shares the basis of its first
     // occurrence). Real poles get real bases, pairs `S = S_re + i S_im` with `Sᴴ S = I`.
     let nchunks = chunks(n);
-    let mut solver = RealBasisSolver::new(&h, &f);
+    let mut solver = BasisSolver::<f64>::new(&h, &f);
+    let mut csolver = BasisSolver::<C64>::new(&h, &f);
     let mut bases: Vec<Basis> = Vec::with_capacity(items.len());
     for (i, it) in items.iter().enumerate() {
         if let Some(j) = (0..i).find(|&j| items[j] == *it) {
@@ -132,7 +133,7 @@ pub(crate) fn place_robust(
         }
         let b = match *it {
             PoleItem::Real(x) => Basis::real(&admissible_basis_real(&mut solver, &h, &f, x)?, nchunks),
-            PoleItem::Pair(c) => Basis::pair(&admissible_basis(&h, &f, c)?, nchunks),
+            PoleItem::Pair(c) => Basis::pair(&admissible_basis(&mut csolver, &h, &f, c)?, nchunks),
         };
         bases.push(b);
     }
@@ -774,58 +775,46 @@ pub(crate) fn real_block_diagonal(items: &[PoleItem], n: usize) -> DMatrix<f64> 
     l
 }
 
-/// Orthonormal basis (n x d, d ≥ r) of `{ z : [H − λI, F] z = 0 }` in the Hessenberg coordinates.
-fn admissible_basis(h: &DMatrix<f64>, f: &DMatrix<f64>, lambda: C64) -> Result<DMatrix<C64>> {
-    let nc = h.nrows();
-    let r = f.ncols();
-    let n = nc + r;
-    let rhs = f.map(|v| C64::new(-v, 0.0));
-    let spanning = match hessenberg_solve(h, lambda, rhs) {
-        Some(w) => {
-            let mut m = DMatrix::zeros(n, r);
-            m.rows_mut(0, nc).copy_from(&w);
-            for k in 0..r {
-                m[(nc + k, k)] = ONE;
-            }
-            m
-        }
-        None => null_space_svd(h, f, lambda)?,
-    };
-    Ok(orthonormalize(spanning))
+/// Orthonormal basis (n x d, d ≥ r) of `{ z : [H − λI, F] z = 0 }` in the Hessenberg coordinates,
+/// for a complex pole.
+fn admissible_basis(
+    solver: &mut BasisSolver<C64>,
+    h: &DMatrix<f64>,
+    f: &DMatrix<f64>,
+    lambda: C64,
+) -> Result<DMatrix<C64>> {
+    if solver.solve(lambda) {
+        return Ok(match solver.cholesky_qr() {
+            Some(q) => q,
+            None => gram_schmidt_twice(solver.spanning()),
+        });
+    }
+    Ok(orthonormalize(null_space_svd(h, f, lambda)?))
 }
 
 /// [`admissible_basis`] for a real pole, in real arithmetic (the subspace is real).
 fn admissible_basis_real(
-    solver: &mut RealBasisSolver,
+    solver: &mut BasisSolver<f64>,
     h: &DMatrix<f64>,
     f: &DMatrix<f64>,
     lambda: f64,
 ) -> Result<DMatrix<f64>> {
-    let nc = h.nrows();
-    let r = f.ncols();
-    let n = nc + r;
     if solver.solve(lambda) {
-        if let Some(q) = solver.cholesky_qr() {
-            return Ok(q);
-        }
-        let mut m = DMatrix::zeros(n, r);
-        for k in 0..r {
-            for i in 0..nc {
-                m[(i, k)] = solver.w[i * r + k];
-            }
-            m[(nc + k, k)] = 1.0;
-        }
-        return Ok(gram_schmidt_twice(m));
+        return Ok(match solver.cholesky_qr() {
+            Some(q) => q,
+            None => gram_schmidt_twice(solver.spanning()),
+        });
     }
     // The SVD null space is orthonormal already.
     null_space_svd(h, f, lambda)
 }
 
-/// The real-pole admissible bases `orth([W; I])`, `W = −(H − λI)⁻¹ F`, in flat row-major
-/// storage with the matrices copied once for all poles. The same operations in the same order as
-/// the generic [`hessenberg_solve`] and [`cholesky_qr`] (so the same bits), without their
-/// per-entry index arithmetic.
-struct RealBasisSolver {
+/// The admissible bases `orth([W; I])`, `W = −(H − λI)⁻¹ F`, in flat row-major storage with `H`
+/// and `F` copied once for all poles (real poles in `f64`, complex ones in `C64`): the Hessenberg
+/// solve is Gaussian elimination with adjacent-row partial pivoting (O(nc² r)), the
+/// orthonormalization the same operations as [`cholesky_qr`] on `[W; I]`, every row operation on
+/// contiguous memory.
+struct BasisSolver<T> {
     nc: usize,
     r: usize,
     /// `H`, row-major.
@@ -834,38 +823,43 @@ struct RealBasisSolver {
     rhs: Vec<f64>,
     /// Upper bound of `max |H_ij|`.
     hmax: f64,
-    m: Vec<f64>,
+    m: Vec<T>,
     /// The solution `W`, row-major nc x r.
-    w: Vec<f64>,
-    l: Vec<f64>,
+    w: Vec<T>,
+    l: Vec<T>,
 }
 
-impl RealBasisSolver {
+impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
     fn new(h: &DMatrix<f64>, f: &DMatrix<f64>) -> Self {
         let nc = h.nrows();
         let r = f.ncols();
-        RealBasisSolver {
+        BasisSolver {
             nc,
             r,
             h: (0..nc * nc).map(|k| h[(k / nc, k % nc)]).collect(),
             rhs: (0..nc * r).map(|k| -f[(k / r, k % r)]).collect(),
             hmax: h.iter().fold(0.0_f64, |acc, v| acc.max(v.abs())),
-            m: vec![0.0; nc * nc],
-            w: vec![0.0; nc * r],
-            l: vec![0.0; r * r],
+            m: vec![T::zero(); nc * nc],
+            w: vec![T::zero(); nc * r],
+            l: vec![T::zero(); r * r],
         }
     }
 
     /// `(H − λI) W = −F` by Gaussian elimination with adjacent-row partial pivoting; false when a
-    /// pivot is negligible against `‖H − λI‖` (see [`hessenberg_solve`]).
-    fn solve(&mut self, lambda: f64) -> bool {
+    /// pivot is negligible against `‖H − λI‖` (`n · eps · 4 (max |H_ij| + |λ|)`, an upper bound
+    /// without a modulus per entry): an uncontrollable mode or a zero of the subsystem.
+    fn solve(&mut self, lambda: T) -> bool {
         let (n, nr) = (self.nc, self.r);
-        self.m.copy_from_slice(&self.h);
+        for (m, h) in self.m.iter_mut().zip(&self.h) {
+            *m = T::from_real(*h);
+        }
         for i in 0..n {
             self.m[i * n + i] -= lambda;
         }
-        self.w.copy_from_slice(&self.rhs);
-        let scale = self.hmax + lambda.abs();
+        for (w, v) in self.w.iter_mut().zip(&self.rhs) {
+            *w = T::from_real(*v);
+        }
+        let scale = self.hmax + lambda.modulus();
         let tiny = (n as f64) * f64::EPSILON * scale.max(f64::MIN_POSITIVE) * 4.0;
         let (m, b) = (&mut self.m, &mut self.w);
         for k in 0..n.saturating_sub(1) {
@@ -873,16 +867,16 @@ impl RealBasisSolver {
             let (rk, rk1) = (&mut upper[k * n..], &mut lower[..n]);
             let (bu, bl) = b.split_at_mut((k + 1) * nr);
             let (bk, bk1) = (&mut bu[k * nr..], &mut bl[..nr]);
-            if rk1[k].abs() > rk[k].abs() {
+            if rk1[k].modulus() > rk[k].modulus() {
                 rk[k..].swap_with_slice(&mut rk1[k..]);
                 bk.swap_with_slice(bk1);
             }
             let piv = rk[k];
-            if piv.abs() <= tiny {
+            if piv.modulus() <= tiny {
                 return false;
             }
             let l = rk1[k] / piv;
-            if l != 0.0 {
+            if l != T::zero() {
                 for (x, y) in rk1[k..].iter_mut().zip(&rk[k..]) {
                     *x -= l * *y;
                 }
@@ -891,11 +885,10 @@ impl RealBasisSolver {
                 }
             }
         }
-        if n > 0 && m[n * n - 1].abs() <= tiny {
+        if n > 0 && m[n * n - 1].modulus() <= tiny {
             return false;
         }
-        // Row i: x_i = (b_i − Σ_{k>i} m_ik x_k) / m_ii, the subtractions in decreasing k (the
-        // column-oriented order of `hessenberg_solve`).
+        // Row i: x_i = (b_i − Σ_{k>i} m_ik x_k) / m_ii, the subtractions in decreasing k.
         for i in (0..n).rev() {
             let (head, done) = b.split_at_mut((i + 1) * nr);
             let bi = &mut head[i * nr..];
@@ -908,36 +901,51 @@ impl RealBasisSolver {
             let d = m[i * n + i];
             bi.iter_mut().for_each(|x| *x /= d);
         }
-        b.iter().all(|v| v.is_finite())
+        b.iter().all(|v| v.real().is_finite() && v.imaginary().is_finite())
     }
 
-    /// Cholesky QR of `[W; I]` (see [`cholesky_qr`]): `G = I + WᵀW = L Lᵀ`, `Q = [W; I] L⁻ᵀ`;
+    /// `[W; I]` as an n x r matrix.
+    fn spanning(&self) -> DMatrix<T> {
+        let (nc, r) = (self.nc, self.r);
+        DMatrix::from_fn(nc + r, r, |i, k| {
+            if i < nc {
+                self.w[i * r + k]
+            } else if i - nc == k {
+                T::one()
+            } else {
+                T::zero()
+            }
+        })
+    }
+
+    /// Cholesky QR of `[W; I]` (see [`cholesky_qr`]): `G = I + WᴴW = L Lᴴ`, `Q = [W; I] L⁻ᴴ`;
     /// `None` when `G` is too ill-conditioned for it.
-    fn cholesky_qr(&mut self) -> Option<DMatrix<f64>> {
+    fn cholesky_qr(&mut self) -> Option<DMatrix<T>> {
         let (nc, r) = (self.nc, self.r);
         let w = &self.w;
         let l = &mut self.l;
         let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
         for j in 0..r {
             for i in j..r {
-                let mut s = 0.0;
+                let mut s = T::zero();
                 for row in w.chunks_exact(r) {
-                    s += row[i] * row[j];
+                    s += row[i].conjugate() * row[j];
                 }
                 if i == j {
-                    s += 1.0;
+                    s += T::one();
                 }
                 for k in 0..j {
-                    s -= l[i * r + k] * l[j * r + k];
+                    s -= l[i * r + k] * l[j * r + k].conjugate();
                 }
                 if i == j {
-                    if !(s > 0.0) || !s.is_finite() {
+                    let d = s.real();
+                    if !(d > 0.0) || !d.is_finite() {
                         return None;
                     }
-                    let d = s.sqrt();
+                    let d = d.sqrt();
                     dmin = dmin.min(d);
                     dmax = dmax.max(d);
-                    l[j * r + j] = d;
+                    l[j * r + j] = T::from_real(d);
                 } else {
                     l[i * r + j] = s / l[j * r + j];
                 }
@@ -946,9 +954,9 @@ impl RealBasisSolver {
         if !(dmax <= 1e2 * dmin) {
             return None;
         }
-        // q_j = (m_j − Σ_{k<j} q_k L_jk) / L_jj, column by column.
+        // q_j = (m_j − Σ_{k<j} q_k conj(L_jk)) / L_jj, column by column.
         let n = nc + r;
-        let mut q = DMatrix::<f64>::zeros(n, r);
+        let mut q = DMatrix::<T>::zeros(n, r);
         let qd = q.as_mut_slice();
         for j in 0..r {
             let (done, rest) = qd.split_at_mut(j * n);
@@ -956,14 +964,14 @@ impl RealBasisSolver {
             for i in 0..nc {
                 v[i] = w[i * r + j];
             }
-            v[nc + j] = 1.0;
+            v[nc + j] = T::one();
             for (k, qk) in done.chunks_exact(n).enumerate() {
-                let c = l[j * r + k];
+                let c = l[j * r + k].conjugate();
                 for (vi, qi) in v.iter_mut().zip(qk) {
                     *vi -= *qi * c;
                 }
             }
-            let inv = 1.0 / l[j * r + j];
+            let inv = T::from_real(1.0 / l[j * r + j].real());
             v.iter_mut().for_each(|z| *z *= inv);
         }
         Some(q)
@@ -1060,65 +1068,6 @@ fn gram_schmidt_twice<T: ComplexField<RealField = f64> + Copy>(mut m: DMatrix<T>
         }
     }
     m
-}
-
-/// Solves `(H − λI) W = R` for upper Hessenberg `H` by Gaussian elimination with partial pivoting
-/// (O(n²) factorization, column-oriented back substitution). `None` when a pivot is negligible
-/// against `‖H − λI‖`.
-fn hessenberg_solve<T: ComplexField<RealField = f64> + Copy>(
-    h: &DMatrix<f64>,
-    lambda: T,
-    mut rhs: DMatrix<T>,
-) -> Option<DMatrix<T>> {
-    let n = h.nrows();
-    let mut m: DMatrix<T> = h.map(|v| T::from_real(v));
-    for i in 0..n {
-        m[(i, i)] -= lambda;
-    }
-    // An upper bound of max |(H − λI)_ij| without a modulus (hypot) per entry.
-    let scale = h.iter().fold(0.0_f64, |acc, v| acc.max(v.abs())) + lambda.modulus();
-    let tiny = (n as f64) * f64::EPSILON * scale.max(f64::MIN_POSITIVE) * 4.0;
-    let nr = rhs.ncols();
-    for k in 0..n.saturating_sub(1) {
-        if m[(k + 1, k)].modulus() > m[(k, k)].modulus() {
-            m.swap_rows(k, k + 1);
-            rhs.swap_rows(k, k + 1);
-        }
-        let piv = m[(k, k)];
-        if piv.modulus() <= tiny {
-            return None;
-        }
-        let l = m[(k + 1, k)] / piv;
-        if l != T::zero() {
-            for j in k..n {
-                let v = m[(k, j)];
-                m[(k + 1, j)] -= l * v;
-            }
-            for j in 0..nr {
-                let v = rhs[(k, j)];
-                rhs[(k + 1, j)] -= l * v;
-            }
-        }
-    }
-    if n > 0 && m[(n - 1, n - 1)].modulus() <= tiny {
-        return None;
-    }
-    for j in 0..nr {
-        let mut col = rhs.column_mut(j);
-        for i in (0..n).rev() {
-            let xi = col[i] / m[(i, i)];
-            col[i] = xi;
-            let mcol = m.column(i);
-            for k in 0..i {
-                col[k] -= mcol[k] * xi;
-            }
-        }
-    }
-    if rhs.iter().all(|z| z.real().is_finite() && z.imaginary().is_finite()) {
-        Some(rhs)
-    } else {
-        None
-    }
 }
 
 /// Null space of `[H − λI, F]` by an SVD of the zero-padded square matrix: the right singular
