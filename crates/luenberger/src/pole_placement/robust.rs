@@ -379,12 +379,33 @@ struct Workspace {
 /// `(s0 + s1) + (s2 + s3)` from one 4-lane accumulator.
 #[inline(always)]
 fn dot<const C: usize>(a: &[V], b: &[V]) -> f64 {
-    let (a, b) = if C == 0 { (a, &b[..a.len()]) } else { (&a[..C], &b[..C]) };
+    if C == 0 {
+        return dot_long(a, &b[..a.len()]);
+    }
+    let (a, b) = (&a[..C], &b[..C]);
     let mut s = V::ZERO;
     for (x, y) in a.iter().zip(b) {
         s += *x * *y;
     }
     s.reduce_add()
+}
+
+/// [`dot`] of run-time length: four vector accumulators, so that long vectors (n > 16) are not
+/// bound by the latency of one chain of additions.
+#[inline(always)]
+fn dot_long(a: &[V], b: &[V]) -> f64 {
+    let mut s = [V::ZERO; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            s[k] += x[k] * y[k];
+        }
+    }
+    for (x, y) in ra.iter().zip(rb) {
+        s[0] += *x * *y;
+    }
+    ((s[0] + s[1]) + (s[2] + s[3])).reduce_add()
 }
 
 /// `y += alpha x` over the first `C` chunks (`C > 0`) or over all of `y` (`C = 0`).
