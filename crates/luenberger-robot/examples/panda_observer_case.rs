@@ -3,7 +3,8 @@
 //! `(Adᵀ, Cᵀ, poles)` in the JSON format of `luenberger`'s `place_cases` example, so that the
 //! placement can be timed and profiled on its own.
 //!
-//! Usage: `panda_observer_case OUT.json` (also prints the median time of `observer_gain` on it)
+//! Usage: `panda_observer_case OUT.json` (also prints the median time of `observer_gain` on it,
+//! and the minimum and median time of the whole linearize → ZOH → observer gain pipeline)
 
 use luenberger::discretize::{discretize, Method};
 use luenberger_robot::{linearize, load_urdf, LinearizeOptions, ModelOptions, Workspace};
@@ -21,11 +22,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         joints: Some((1..=7).map(|i| format!("panda_joint{i}")).collect()),
         ..ModelOptions::default()
     };
-    let model = load_urdf(&text, &opts)?;
-    let mut ws = Workspace::new(&model);
+    let model_urdf = load_urdf(&text, &opts)?;
+    let model = &model_urdf;
+    let mut ws = Workspace::new(model);
     let q = DVector::from_vec(vec![0.1, -0.6, 0.2, -2.2, 0.3, 1.6, 0.7]);
     let n = model.dof();
-    let lin = linearize(&model, &mut ws, &q, &LinearizeOptions::default())?;
+    let lin = linearize(model, &mut ws, &q, &LinearizeOptions::default())?;
     let d = discretize(&lin.system, 1e-3, Method::Zoh)?;
     let poles: Vec<[f64; 2]> = (0..2 * n).map(|k| [0.80 + 0.01 * k as f64, 0.0]).collect();
     let case = serde_json::json!([{
@@ -63,5 +65,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             d.report.warnings
         );
     }
+    // The whole per-operating-point pipeline (linearize → ZOH → observer gain), as in the
+    // `linearize` bench; minimum and median of 2001 calls (the minimum is the figure least
+    // disturbed by other load on a shared machine).
+    let mut times = Vec::new();
+    for _ in 0..2001 {
+        let t0 = std::time::Instant::now();
+        let lin = linearize(&model_urdf, &mut ws, &q, &LinearizeOptions::default())?;
+        let d = luenberger::Model::Discrete(discretize(&lin.system, 1e-3, Method::Zoh)?);
+        let r = luenberger::observer_gain(
+            &d,
+            &cpoles,
+            luenberger::ObserverForm::Predictor,
+            &luenberger::PlaceOptions::default(),
+        )?;
+        times.push(t0.elapsed().as_secs_f64());
+        std::hint::black_box(r);
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "pipeline linearize -> ZOH -> observer_gain: min {:.1} us, median {:.1} us",
+        times[0] * 1e6,
+        times[times.len() / 2] * 1e6
+    );
     Ok(())
 }
