@@ -686,6 +686,40 @@ mod tests {
         assert!((pole_error(&req, &ach, 1e-8) - 0.1).abs() < 1e-12);
     }
 
+    /// Every padded column length of the robust ascent (the unrolled kernels for 1..=4 chunks and
+    /// the run-time-length path beyond n = 16), real and complex poles, two or more inputs (a
+    /// single input leaves no freedom and runs no sweep): the poles of the returned `A − BK`,
+    /// computed here by nalgebra's Schur form (not the report's own eigenvalue routine), match the
+    /// requested ones to within what κ(X) allows.
+    #[test]
+    fn robust_placement_at_every_padded_length() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2026);
+        let opts = PlaceOptions { method: PlacementMethod::Robust, ..PlaceOptions::default() };
+        for n in 3..=21 {
+            for m in [2, 3, n / 2].into_iter().filter(|&m| m >= 2 && m < n) {
+                let a = DMatrix::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0));
+                let b = DMatrix::from_fn(n, m, |_, _| rng.gen_range(-1.0..1.0));
+                let mut poles: Vec<Complex<f64>> =
+                    (0..n).map(|k| Complex::new(-1.0 - 0.25 * k as f64, 0.0)).collect();
+                if n >= 4 && m >= 2 {
+                    poles[0] = Complex::new(-0.5, 1.5);
+                    poles[1] = Complex::new(-0.5, -1.5);
+                }
+                let (k, rep) = place(&a, &b, &poles, &opts).expect("places");
+                assert_eq!(rep.method, PlacementMethod::Robust);
+                let ev = linalg::eigenvalues(&(&a - &b * &k)).unwrap();
+                let order = assignment::match_poles(&poles, &ev);
+                let err =
+                    (0..n).map(|i| (ev[order[i]] - poles[i]).norm() / poles[i].norm()).fold(0.0, f64::max);
+                let kappa = rep.eigenvector_condition;
+                let bound = 1e-12 * kappa.max(1.0).max(1e4);
+                assert!(err < bound, "n = {n}, m = {m}: pole error {err:e}, kappa {kappa:e}");
+                assert!(kappa.is_finite() && kappa >= 1.0, "n = {n}, m = {m}: kappa {kappa}");
+            }
+        }
+    }
+
     #[test]
     fn input_basis_of_rank_deficient_b() {
         let b = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 4.0, 4.0]);
