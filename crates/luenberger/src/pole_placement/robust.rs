@@ -132,7 +132,7 @@ pub(crate) fn place_robust(
             continue;
         }
         let b = match *it {
-            PoleItem::Real(x) => Basis::real(&admissible_basis_real(&mut solver, &h, &f, x)?, nchunks),
+            PoleItem::Real(x) => Basis::real(&admissible_basis(&mut solver, &h, &f, x)?, nchunks),
             PoleItem::Pair(c) => Basis::pair(&admissible_basis(&mut csolver, &h, &f, c)?, nchunks),
         };
         bases.push(b);
@@ -796,45 +796,29 @@ pub(crate) fn real_block_diagonal(items: &[PoleItem], n: usize) -> DMatrix<f64> 
     l
 }
 
-/// Orthonormal basis (n x d, d ≥ r) of `{ z : [H − λI, F] z = 0 }` in the Hessenberg coordinates,
-/// for a complex pole.
-fn admissible_basis(
-    solver: &mut BasisSolver<C64>,
+/// Orthonormal basis (n x d, d ≥ r) of `{ z : [H − λI, F] z = 0 }` in the Hessenberg coordinates:
+/// real arithmetic for a real pole (the subspace is real), complex for a pair. Where the
+/// Hessenberg solve is singular (an uncontrollable mode, or a zero of the subsystem), the SVD null
+/// space, which is orthonormal already.
+fn admissible_basis<T: ComplexField<RealField = f64> + Copy>(
+    solver: &mut BasisSolver<T>,
     h: &DMatrix<f64>,
     f: &DMatrix<f64>,
-    lambda: C64,
-) -> Result<DMatrix<C64>> {
+    lambda: T,
+) -> Result<DMatrix<T>> {
     if solver.solve(lambda) {
         return Ok(match solver.cholesky_qr() {
             Some(q) => q,
             None => gram_schmidt_twice(solver.spanning()),
         });
     }
-    Ok(orthonormalize(null_space_svd(h, f, lambda)?))
-}
-
-/// [`admissible_basis`] for a real pole, in real arithmetic (the subspace is real).
-fn admissible_basis_real(
-    solver: &mut BasisSolver<f64>,
-    h: &DMatrix<f64>,
-    f: &DMatrix<f64>,
-    lambda: f64,
-) -> Result<DMatrix<f64>> {
-    if solver.solve(lambda) {
-        return Ok(match solver.cholesky_qr() {
-            Some(q) => q,
-            None => gram_schmidt_twice(solver.spanning()),
-        });
-    }
-    // The SVD null space is orthonormal already.
     null_space_svd(h, f, lambda)
 }
 
 /// The admissible bases `orth([W; I])`, `W = −(H − λI)⁻¹ F`, in flat row-major storage with `H`
 /// and `F` copied once for all poles (real poles in `f64`, complex ones in `C64`): the Hessenberg
 /// solve is Gaussian elimination with adjacent-row partial pivoting (O(nc² r)), the
-/// orthonormalization the same operations as [`cholesky_qr`] on `[W; I]`, every row operation on
-/// contiguous memory.
+/// orthonormalization a Cholesky QR of `[W; I]`, every row operation on contiguous memory.
 struct BasisSolver<T> {
     nc: usize,
     r: usize,
@@ -939,8 +923,11 @@ impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
         })
     }
 
-    /// Cholesky QR of `[W; I]` (see [`cholesky_qr`]): `G = I + WᴴW = L Lᴴ`, `Q = [W; I] L⁻ᴴ`;
-    /// `None` when `G` is too ill-conditioned for it.
+    /// Cholesky QR of `M = [W; I]`: `G = MᴴM = I + WᴴW = L Lᴴ`, `Q = M L⁻ᴴ` (half the flops of
+    /// Gram–Schmidt twice). Its loss of orthogonality is about `eps · κ(G)`; `None` (use
+    /// [`gram_schmidt_twice`]) unless `κ(G)` is at most 1e4 by the Cholesky diagonal, so
+    /// `QᴴQ = I` to about 1e-12. The columns span range(M) either way, so a small loss only
+    /// perturbs the ascent, never the admissibility of X.
     fn cholesky_qr(&mut self) -> Option<DMatrix<T>> {
         let (nc, r) = (self.nc, self.r);
         let w = &self.w;
@@ -1000,71 +987,8 @@ impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
 }
 
 /// Orthonormal basis of the columns of `m` (full column rank) by modified Gram–Schmidt applied
-/// twice ("twice is enough" for orthogonality to working precision), without the per-entry
-/// `hypot` of a complex Householder QR.
-fn orthonormalize<T: ComplexField<RealField = f64> + Copy>(m: DMatrix<T>) -> DMatrix<T> {
-    match cholesky_qr(&m) {
-        Some(q) => q,
-        None => gram_schmidt_twice(m),
-    }
-}
-
-/// Cholesky QR: `G = Mᴴ M = L Lᴴ`, `Q = M L⁻ᴴ` (half the flops of Gram–Schmidt twice). Its loss
-/// of orthogonality is about `eps · κ(G)`; `None` (use Gram–Schmidt) unless `κ(G)` is at most
-/// 1e4 by the Cholesky diagonal, so `QᴴQ = I` to about 1e-12. The columns span range(M) either
-/// way, so a small loss only perturbs the ascent, never the admissibility of X.
-fn cholesky_qr<T: ComplexField<RealField = f64> + Copy>(m: &DMatrix<T>) -> Option<DMatrix<T>> {
-    let (n, r) = m.shape();
-    let data = m.as_slice();
-    let col = |j: usize| &data[j * n..(j + 1) * n];
-    // Lower-triangular L (row-major r x r), G built column by column.
-    let mut l = vec![T::zero(); r * r];
-    let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
-    for j in 0..r {
-        for i in j..r {
-            // G_ij = col_iᴴ col_j, then subtract Σ_k L_ik conj(L_jk).
-            let mut s = T::zero();
-            for (a, b) in col(i).iter().zip(col(j)) {
-                s += a.conjugate() * *b;
-            }
-            for k in 0..j {
-                s -= l[i * r + k] * l[j * r + k].conjugate();
-            }
-            if i == j {
-                let d = s.real();
-                if !(d > 0.0) || !d.is_finite() {
-                    return None;
-                }
-                let d = d.sqrt();
-                dmin = dmin.min(d);
-                dmax = dmax.max(d);
-                l[j * r + j] = T::from_real(d);
-            } else {
-                l[i * r + j] = s / l[j * r + j];
-            }
-        }
-    }
-    if !(dmax <= 1e2 * dmin) {
-        return None;
-    }
-    // Q Lᴴ = M: q_j = (m_j − Σ_{k<j} q_k conj(L_jk)) / L_jj.
-    let mut q = m.clone();
-    let qd = q.as_mut_slice();
-    for j in 0..r {
-        let (done, rest) = qd.split_at_mut(j * n);
-        let v = &mut rest[..n];
-        for (k, qk) in done.chunks_exact(n).enumerate() {
-            let c = l[j * r + k].conjugate();
-            for (vi, qi) in v.iter_mut().zip(qk) {
-                *vi -= *qi * c;
-            }
-        }
-        let inv = T::from_real(1.0 / l[j * r + j].real());
-        v.iter_mut().for_each(|z| *z *= inv);
-    }
-    Some(q)
-}
-
+/// twice ("twice is enough" for orthogonality to working precision): the fallback when the
+/// Cholesky QR of [`BasisSolver::cholesky_qr`] is too ill-conditioned.
 fn gram_schmidt_twice<T: ComplexField<RealField = f64> + Copy>(mut m: DMatrix<T>) -> DMatrix<T> {
     let (n, r) = m.shape();
     let data = m.as_mut_slice();
