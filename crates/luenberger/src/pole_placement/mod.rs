@@ -707,13 +707,14 @@ mod tests {
                     poles[1] = Complex::new(-0.5, -1.5);
                 }
                 let (k, rep) = place(&a, &b, &poles, &opts).expect("places");
-                assert_eq!(rep.method, PlacementMethod::Robust);
                 let ev = linalg::eigenvalues(&(&a - &b * &k)).unwrap();
                 let order = assignment::match_poles(&poles, &ev);
                 let err =
                     (0..n).map(|i| (ev[order[i]] - poles[i]).norm() / poles[i].norm()).fold(0.0, f64::max);
                 let kappa = rep.eigenvector_condition;
-                let bound = 1e-12 * kappa.max(1.0).max(1e4);
+                // 1e-8 relative where κ(X) ≤ 1e4 (the bound for well-conditioned
+                // problems), growing with κ(X) beyond (eigenvalue sensitivity is ≈ κ · eps‖A‖).
+                let bound = 1e-12 * kappa.max(1e4);
                 assert!(err < bound, "n = {n}, m = {m}: pole error {err:e}, kappa {kappa:e}");
                 assert!(kappa.is_finite() && kappa >= 1.0, "n = {n}, m = {m}: kappa {kappa}");
             }

@@ -122,8 +122,8 @@ pub(crate) fn place_robust(
     // Admissible subspaces, one per item (a repeated item shares the basis of its first
     // occurrence). Real poles get real bases, pairs `S = S_re + i S_im` with `Sᴴ S = I`.
     let nchunks = chunks(n);
-    let mut solver = BasisSolver::<f64>::new(&h, &f);
-    let mut csolver = BasisSolver::<C64>::new(&h, &f);
+    // One solver per arithmetic, built on first use.
+    let (mut solver, mut csolver) = (None, None);
     let mut bases: Vec<Basis> = Vec::with_capacity(items.len());
     for (i, it) in items.iter().enumerate() {
         if let Some(j) = (0..i).find(|&j| items[j] == *it) {
@@ -132,8 +132,14 @@ pub(crate) fn place_robust(
             continue;
         }
         let b = match *it {
-            PoleItem::Real(x) => Basis::real(&admissible_basis(&mut solver, &h, &f, x)?, nchunks),
-            PoleItem::Pair(c) => Basis::pair(&admissible_basis(&mut csolver, &h, &f, c)?, nchunks),
+            PoleItem::Real(x) => {
+                let solver = solver.get_or_insert_with(|| BasisSolver::<f64>::new(&h, &f));
+                Basis::real(&admissible_basis(solver, &h, &f, x)?, nchunks)
+            }
+            PoleItem::Pair(c) => {
+                let solver = csolver.get_or_insert_with(|| BasisSolver::<C64>::new(&h, &f));
+                Basis::pair(&admissible_basis(solver, &h, &f, c)?, nchunks)
+            }
         };
         bases.push(b);
     }
@@ -375,8 +381,8 @@ struct Workspace {
     q: Vec<C64>,
 }
 
-/// `a · b` over the first `C` chunks (`C > 0`) or over all of `a` (`C = 0`), reduced as
-/// `(s0 + s1) + (s2 + s3)` from one 4-lane accumulator.
+/// `a · b` over the first `C` chunks, reduced as `(s0 + s1) + (s2 + s3)` from one 4-lane
+/// accumulator; `C = 0`: over all of `a`, by [`dot_long`].
 #[inline(always)]
 fn dot<const C: usize>(a: &[V], b: &[V]) -> f64 {
     if C == 0 {
@@ -1054,10 +1060,10 @@ fn null_space_svd<T: ComplexField<RealField = f64> + Copy>(
     Ok(DMatrix::from_fn(n, d, |i, k| vt[(order[first + k], i)].conjugate()))
 }
 
-/// Starting eigenvectors, written into `x` (X_r, columns of `ld` chunks): the normalized sum of
+/// Starting eigenvectors, written into `x` (X_r, columns of `c` chunks): the normalized sum of
 /// the basis vectors for the first occurrence of a pole, basis vector k for its k-th repetition;
 /// `attempt > 0` mixes in fixed pseudo-random weights in case the plain start is singular.
-fn initial_vectors(items: &[PoleItem], bases: &[Basis], ld: usize, attempt: usize, x: &mut [V]) {
+fn initial_vectors(items: &[PoleItem], bases: &[Basis], c: usize, attempt: usize, x: &mut [V]) {
     let mut j = 0;
     let mut state: u64 = 0x2545F4914F6CDD1D ^ (attempt as u64);
     let mut next = || {
@@ -1084,13 +1090,13 @@ fn initial_vectors(items: &[PoleItem], bases: &[Basis], ld: usize, attempt: usiz
             })
             .collect();
         let width = if s.is_pair() { 2 } else { 1 };
-        let block = &mut x[j * ld..(j + width) * ld];
+        let block = &mut x[j * c..(j + width) * c];
         block.iter_mut().for_each(|v| *v = V::ZERO);
-        let (cu, cv) = block.split_at_mut(ld);
+        let (cu, cv) = block.split_at_mut(c);
         for (k, w) in weights.iter().enumerate() {
-            axpy::<0>(*w, &s.re[k * ld..(k + 1) * ld], cu);
+            axpy::<0>(*w, &s.re[k * c..(k + 1) * c], cu);
             if s.is_pair() {
-                axpy::<0>(*w, &s.im[k * ld..(k + 1) * ld], cv);
+                axpy::<0>(*w, &s.im[k * c..(k + 1) * c], cv);
             }
         }
         let nrm = (dot::<0>(cu, cu) + dot::<0>(cv, cv)).sqrt();
@@ -1099,5 +1105,83 @@ fn initial_vectors(items: &[PoleItem], bases: &[Basis], ld: usize, attempt: usiz
             block.iter_mut().for_each(|v| *v /= inv);
         }
         j += width;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// A workspace on random orthonormal bases (real poles and pairs), started and inverted.
+    fn started(n: usize, seed: u64) -> (Workspace, Vec<Basis>, Vec<(usize, usize)>) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let d = (n / 2).max(2).min(n);
+        let c = chunks(n);
+        let (mut items, mut bases, mut units) = (Vec::new(), Vec::new(), Vec::new());
+        let mut col = 0;
+        while col < n {
+            if col + 2 <= n && items.len() % 3 == 1 {
+                let m = DMatrix::from_fn(n, d, |_, _| {
+                    C64::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0))
+                });
+                bases.push(Basis::pair(&m.qr().q(), c));
+                items.push(PoleItem::Pair(C64::new(-1.0, 1.0 + col as f64)));
+                units.push((col, items.len() - 1));
+                col += 2;
+            } else {
+                let m = DMatrix::from_fn(n, d, |_, _| rng.gen_range(-1.0..1.0));
+                bases.push(Basis::real(&m.qr().q(), c));
+                items.push(PoleItem::Real(-1.0 - col as f64));
+                units.push((col, items.len() - 1));
+                col += 1;
+            }
+        }
+        let mut ws = Workspace::new(n, d);
+        initial_vectors(&items, &bases, c, 0, &mut ws.x);
+        assert!(ws.refresh_inverse());
+        (ws, bases, units)
+    }
+
+    /// `max |X_r Y − I|` from the padded storage (`yt` holds the rows of `Y`), and the padding.
+    fn inverse_residual(ws: &Workspace) -> f64 {
+        let (n, ld) = (ws.n, 4 * ws.c);
+        let x: &[f64] = bytemuck::cast_slice(&ws.x);
+        let y: &[f64] = bytemuck::cast_slice(&ws.yt);
+        let mut r = 0.0_f64;
+        for i in 0..n {
+            for j in 0..n {
+                // (Y X)_ij = row i of Y · column j of X.
+                let s: f64 = (0..n).map(|k| y[i * ld + k] * x[j * ld + k]).sum();
+                r = r.max((s - if i == j { 1.0 } else { 0.0 }).abs());
+            }
+            assert!(x[i * ld + n..(i + 1) * ld]
+                .iter()
+                .chain(&y[i * ld + n..(i + 1) * ld])
+                .all(|v| *v == 0.0));
+        }
+        r
+    }
+
+    /// The unrolled kernels (one per padded length, n ≤ 16) and the run-time-length ones take
+    /// the same steps, and the rank-1/rank-2 updates keep `Y = X_r⁻¹` without a refresh (also on
+    /// the run-time-length path, n > 16), with the padding left at zero.
+    #[test]
+    fn fixed_and_runtime_length_sweeps_agree_and_keep_the_inverse() {
+        for n in 2..=21 {
+            let (mut fixed, bases, units) = started(n, n as u64);
+            let (mut general, _, _) = started(n, n as u64);
+            for _ in 0..3 {
+                let g1 = fixed.sweep(&bases, &units);
+                let g0 = general.sweep_with::<0>(&bases, &units);
+                assert!((g1 - g0).abs() <= 1e-9 * (1.0 + g0.abs()), "n = {n}: gains {g1} vs {g0}");
+            }
+            let (xf, xg): (&[f64], &[f64]) =
+                (bytemuck::cast_slice(&fixed.x), bytemuck::cast_slice(&general.x));
+            let dx = xf.iter().zip(xg).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(dx < 1e-9, "n = {n}: iterates differ by {dx:e}");
+            let r = inverse_residual(&fixed);
+            assert!(r < 1e-9, "n = {n}: |X Y - I| = {r:e}");
+        }
     }
 }
