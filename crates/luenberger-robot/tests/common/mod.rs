@@ -1,6 +1,8 @@
 //! Shared helpers for the integration tests: robot paths and fixture loading.
 #![allow(dead_code)]
 
+pub mod observer_cases;
+
 use luenberger_robot::{load_urdf_file, Model, ModelOptions};
 use nalgebra::{DMatrix, DVector};
 use serde_json::Value;

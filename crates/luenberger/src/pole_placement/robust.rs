@@ -18,6 +18,16 @@
 //!   (converged: the conditioning has stalled);
 //! * the sweep bound (reported as a warning with the gain of the last sweep).
 //!
+//! Starting point: column `j` of `X_r` starts from the basis `s_1, …, s_d` of its subspace
+//! (the orthonormalized `[W; I]` below, so `s_k` is the admissible vector whose input-space
+//! coordinates are about `e_k`), a real pole from `s_(j mod d)`, a pair from `Σ_k e^{iπ k (j+1)/d}
+//! s_k` (Fourier weights: `Re x` and `Im x` start from different mixtures, and pairs at different
+//! columns from different frequencies). So the starting columns spread over all the input
+//! directions. The plain sum of the basis vectors (as scipy's YT starts) gives nearly parallel
+//! columns when the subspaces are close to each other, as they are for a discretized model
+//! (`A ≈ I`): for the Panda observer problem (n = 14) that start has `κ_F ≈ 1e19` and takes
+//! 15–19 sweeps, this one starts at `κ_F ≈ 3.6e3`, next to the optimum, and takes 2.
+//!
 //! Over-relaxation: the cyclic coordinate ascent converges linearly and slowly once the columns
 //! interact strongly (n ≳ 30). Each column step therefore moves to `(1 + ω) x* − ω x_old`
 //! (normalized; for a pair the phase of `x*` is first aligned with `x_old`), `ω = 0.8`, whenever
@@ -1060,11 +1070,11 @@ fn null_space_svd<T: ComplexField<RealField = f64> + Copy>(
     Ok(DMatrix::from_fn(n, d, |i, k| vt[(order[first + k], i)].conjugate()))
 }
 
-/// Starting eigenvectors, written into `x` (X_r, columns of `c` chunks): the normalized sum of
-/// the basis vectors for the first occurrence of a pole, basis vector k for its k-th repetition;
-/// `attempt > 0` mixes in fixed pseudo-random weights in case the plain start is singular.
+/// Starting eigenvectors, written into `x` (X_r, columns of `c` chunks); see "Starting point"
+/// in the module docs. `j` is the first column of the pole's first occurrence plus the
+/// occurrence number, so the occurrences of a repeated pole start from different vectors.
+/// `attempt > 0` adds fixed pseudo-random weights, in case this start is singular.
 fn initial_vectors(items: &[PoleItem], bases: &[Basis], c: usize, attempt: usize, x: &mut [V]) {
-    let mut j = 0;
     let mut state: u64 = 0x2545F4914F6CDD1D ^ (attempt as u64);
     let mut next = || {
         state ^= state << 13;
@@ -1072,31 +1082,51 @@ fn initial_vectors(items: &[PoleItem], bases: &[Basis], c: usize, attempt: usize
         state ^= state << 17;
         (state >> 11) as f64 * (1.0 / (1u64 << 53) as f64) - 0.5
     };
+    // First column of each item.
+    let mut first_col = Vec::with_capacity(items.len());
+    let mut j = 0;
+    for it in items {
+        first_col.push(j);
+        j += if matches!(it, PoleItem::Pair(_)) { 2 } else { 1 };
+    }
     for (i, it) in items.iter().enumerate() {
         let occurrence = (0..i).filter(|&k| items[k] == *it).count();
+        let first = (0..i).find(|&k| items[k] == *it).unwrap_or(i);
         let s = &bases[i];
         let d = s.d;
-        let weights: Vec<f64> = (0..d)
-            .map(|k| {
-                if attempt == 0 {
-                    if occurrence == 0 || k == occurrence % d {
-                        1.0
-                    } else {
-                        0.0
-                    }
-                } else {
-                    next() + if k == occurrence % d { 1.0 } else { 0.0 }
+        // Complex weights c_k of x = S c: a unit vector for a real pole, Fourier weights
+        // e^{iπ k (j + 1) / d} for a pair.
+        let j = first_col[first] + occurrence;
+        let mut weights = vec![ZERO; d];
+        if s.is_pair() {
+            for (k, w) in weights.iter_mut().enumerate() {
+                *w = C64::from_polar(1.0, std::f64::consts::PI * (k * (j + 1)) as f64 / d as f64);
+            }
+        } else {
+            weights[j % d].re = 1.0;
+        }
+        if attempt > 0 {
+            for w in weights.iter_mut() {
+                w.re += next();
+                if s.is_pair() {
+                    w.im += next();
                 }
-            })
-            .collect();
+            }
+        }
+        let j = first_col[i];
         let width = if s.is_pair() { 2 } else { 1 };
         let block = &mut x[j * c..(j + width) * c];
         block.iter_mut().for_each(|v| *v = V::ZERO);
         let (cu, cv) = block.split_at_mut(c);
         for (k, w) in weights.iter().enumerate() {
-            axpy::<0>(*w, &s.re[k * c..(k + 1) * c], cu);
+            let re = &s.re[k * c..(k + 1) * c];
+            axpy::<0>(w.re, re, cu);
             if s.is_pair() {
-                axpy::<0>(*w, &s.im[k * c..(k + 1) * c], cv);
+                // x = S c: u = Re S c_re − Im S c_im, v = Im S c_re + Re S c_im.
+                let im = &s.im[k * c..(k + 1) * c];
+                axpy::<0>(-w.im, im, cu);
+                axpy::<0>(w.re, im, cv);
+                axpy::<0>(w.im, re, cv);
             }
         }
         let nrm = (dot::<0>(cu, cu) + dot::<0>(cv, cv)).sqrt();
@@ -1104,7 +1134,6 @@ fn initial_vectors(items: &[PoleItem], bases: &[Basis], c: usize, attempt: usize
             let inv = V::splat(nrm);
             block.iter_mut().for_each(|v| *v /= inv);
         }
-        j += width;
     }
 }
 

@@ -1,0 +1,73 @@
+//! The robot observer-gain problems shared by the `robot_observer_cases` example (which writes
+//! them for `tools/gen_robot_observer_yt.py` and `place_cases`) and the `observer_design` test
+//! (which checks our placement on them against the scipy YT fixture).
+//!
+//! The Panda (fingers locked), the UR5 and the double pendulum of `tests/data/robots/`, each
+//! linearized at 8 reproducible pseudo-random configurations (every joint uniform in [−1, 1]
+//! rad), discretized by ZOH, with joint-position outputs, and three pole sets:
+//!
+//! * `real`: 2n distinct real poles 0.80, 0.81, … at dt = 1 ms (the `linearize` bench's choice);
+//! * `pairs`: n complex pairs `exp(s dt)`, `s = ω (−0.7 ± 0.714 i)`, ω = 20, 25, … rad/s, dt = 1 ms;
+//! * `slow`: 2n real poles `exp(−(30 + 5k) dt)` at dt = 10 ms.
+#![allow(dead_code)]
+
+use luenberger::discretize::{discretize, Method};
+use luenberger::{Complex, DiscreteStateSpace};
+use luenberger_robot::{linearize, load_urdf_file, LinearizeOptions, ModelOptions, Workspace};
+use nalgebra::DVector;
+use std::path::Path;
+
+pub struct ObserverCase {
+    /// `robot config k set`, e.g. `panda config 3 pairs`.
+    pub label: String,
+    pub model: DiscreteStateSpace,
+    pub poles: Vec<Complex<f64>>,
+}
+
+pub const CONFIGS: usize = 8;
+
+pub fn observer_cases(robots_dir: &Path) -> Vec<ObserverCase> {
+    let robots: [(&str, Option<Vec<String>>); 3] = [
+        ("panda", Some((1..=7).map(|i| format!("panda_joint{i}")).collect())),
+        ("ur5", None),
+        ("double_pendulum", None),
+    ];
+    // xorshift64*: reproducible configurations without a dependency.
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut uniform = move || {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut cases = Vec::new();
+    for (name, joints) in robots {
+        let path = robots_dir.join(format!("{name}.urdf"));
+        let model = load_urdf_file(&path, &ModelOptions { joints, ..ModelOptions::default() })
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut ws = Workspace::new(&model);
+        let n = model.dof();
+        for config in 0..CONFIGS {
+            let q = DVector::from_fn(n, |_, _| 2.0 * uniform() - 1.0);
+            let lin = linearize(&model, &mut ws, &q, &LinearizeOptions::default()).expect("linearize");
+            for (set, dt) in [("real", 1e-3), ("pairs", 1e-3), ("slow", 1e-2)] {
+                let d = discretize(&lin.system, dt, Method::Zoh).expect("ZOH");
+                let poles: Vec<Complex<f64>> = match set {
+                    "real" => (0..2 * n).map(|k| Complex::new(0.80 + 0.01 * k as f64, 0.0)).collect(),
+                    "pairs" => (0..n)
+                        .flat_map(|k| {
+                            let w = 20.0 + 5.0 * k as f64;
+                            let z = Complex::new(-0.7 * w * dt, 0.714 * w * dt).exp();
+                            [z, z.conj()]
+                        })
+                        .collect(),
+                    _ => {
+                        (0..2 * n).map(|k| Complex::new((-(30.0 + 5.0 * k as f64) * dt).exp(), 0.0)).collect()
+                    }
+                };
+                cases.push(ObserverCase { label: format!("{name} config {config} {set}"), model: d, poles });
+            }
+        }
+    }
+    cases
+}
