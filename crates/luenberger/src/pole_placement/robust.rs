@@ -85,6 +85,9 @@ const OVER_RELAXATION: f64 = 0.8;
 /// The iteration also stops after this many consecutive sweeps in which the best `κ_F(X)` did not
 /// improve by more than the relative tolerance (see the module docs).
 const KAPPA_PATIENCE: usize = 4;
+/// Relative slack in `‖X⁻¹‖_F²` within which the final iterate counts as tied with the
+/// `κ_F`-best one and is returned without comparing the two by κ₂ (see `place_robust`).
+const FINAL_TIE: f64 = 2e-6;
 
 /// Robust placement; `basis` describes range(B). See the module docs.
 pub(crate) fn place_robust(
@@ -238,9 +241,11 @@ pub(crate) fn place_robust(
     // The final iterate, and the κ_F-best one if that is another: the report's κ₂ decides.
     // When the last measured drift of the updated inverse was negligible (the refresh interval
     // has grown), that inverse is good enough to rank the final iterate by κ_F; otherwise it is
-    // recomputed first.
+    // recomputed first. A tie within 1e-6 in κ_F (2e-6 in ‖X⁻¹‖_F²) keeps the final iterate
+    // without a second κ₂ SVD (≈ 10 µs at n = 14): in the random sweeps and the robot observer
+    // problems such ties differ by at most about 1e-4 in κ₂ (measured against computing both).
     let best_is_final =
-        !free || ((ws.interval > 1 || ws.refresh_inverse()) && best.offer(&ws, &pair_col, 1e-8));
+        !free || ((ws.interval > 1 || ws.refresh_inverse()) && best.offer(&ws, &pair_col, FINAL_TIE));
     if !converged && !kappa_stalled {
         warnings.push(format!(
             "robust iteration not converged within {} sweeps: the last sweep still increased |det X| by {:.1e} (relative tolerance {:.1e})",
@@ -300,8 +305,8 @@ impl Best {
     /// `ws.yt` must be the inverse of `ws.x`. For a pair, the rows of `X⁻¹` are
     /// `(a ∓ i b) / 2` from rows `a, b` of `X_r⁻¹`, so they weigh 1/2 in `‖X⁻¹‖_F²`.
     /// Returns whether it was taken: when `‖X⁻¹‖_F²` is below the best one's times `1 + slack`
-    /// (the final iterate gets a slack of 1e-8, the accuracy of an updated inverse: a tie at that
-    /// level is not worth a second κ₂ SVD).
+    /// (the final iterate gets the slack [`FINAL_TIE`]: a tie at that level is not worth a second
+    /// κ₂ SVD).
     fn offer(&mut self, ws: &Workspace, pair_col: &[bool], slack: f64) -> bool {
         let mut f = 0.0;
         for (row, &pair) in ws.yt.chunks_exact(ws.c).zip(pair_col) {
