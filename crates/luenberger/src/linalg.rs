@@ -84,6 +84,19 @@ pub fn pbh_sigma_min(a: &DMatrix<f64>, c: &DMatrix<f64>, lambda: Complex<f64>) -
 /// # Errors
 /// [`Error::NoConvergence`] if the fallback also fails.
 pub fn eigenvalues_only(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
+    eigenvalues_with_hints(a, &[])
+}
+
+/// [`eigenvalues_only`] with guesses of the eigenvalues (for a closed loop: the requested poles)
+/// used as the shifts of the first two double steps on each active block, in place of the
+/// eigenvalues of the trailing 2x2 block: for each of those two eigenvalues the nearest hint.
+/// A shift at an eigenvalue deflates it in about one step, where the usual shifts take two to
+/// five; later steps on the block use the usual shifts, so wrong hints cost at most two steps
+/// per block, never accuracy (every step is an orthogonal similarity either way).
+///
+/// # Errors
+/// As [`eigenvalues_only`].
+pub fn eigenvalues_with_hints(a: &DMatrix<f64>, hints: &[Complex<f64>]) -> Result<Vec<Complex<f64>>> {
     let n = a.nrows();
     if n == 0 {
         return Ok(Vec::new());
@@ -91,15 +104,27 @@ pub fn eigenvalues_only(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
     let hm = nalgebra::linalg::Hessenberg::new(a.clone()).h();
     // Row-major copy: the double steps sweep rows.
     let mut h: Vec<f64> = (0..n * n).map(|k| hm[(k / n, k % n)]).collect();
-    match hessenberg_qr(&mut h, n, 30 * n) {
+    let hints: Vec<Complex<f64>> =
+        hints.iter().copied().filter(|z| z.re.is_finite() && z.im.is_finite()).collect();
+    match hessenberg_qr(&mut h, n, 30 * n, &hints) {
         Some(ev) => Ok(ev),
         None => eigenvalues(a),
     }
 }
 
+/// The hint nearest to `z` (by squared distance), if any.
+fn nearest(hints: &[Complex<f64>], z: Complex<f64>) -> Option<Complex<f64>> {
+    hints.iter().copied().min_by(|a, b| (a - z).norm_sqr().total_cmp(&(b - z).norm_sqr()))
+}
+
 /// Eigenvalues of the upper Hessenberg matrix `h` (row-major n x n, overwritten), or `None` if
-/// more than `max_steps` double steps are needed.
-fn hessenberg_qr(h: &mut [f64], n: usize, max_steps: usize) -> Option<Vec<Complex<f64>>> {
+/// more than `max_steps` double steps are needed. `hints`: see [`eigenvalues_with_hints`].
+fn hessenberg_qr(
+    h: &mut [f64],
+    n: usize,
+    max_steps: usize,
+    hints: &[Complex<f64>],
+) -> Option<Vec<Complex<f64>>> {
     let at = |i: isize, j: isize| (i as usize) * n + j as usize;
     let eps = f64::EPSILON;
     let mut anorm = 0.0;
@@ -166,7 +191,38 @@ fn hessenberg_qr(h: &mut [f64], n: usize, max_steps: usize) -> Option<Vec<Comple
             if steps >= max_steps {
                 return None;
             }
-            if its == 10 || its == 20 {
+            if its < 2 && !hints.is_empty() {
+                // Shifts from the hints nearest to the eigenvalues of the trailing 2x2 block
+                // (in the shifted coordinates of the exceptional shifts): (z − σ1)(z − σ2) is
+                // z² − (x + y) z + (x y − w) with x = σ1, y = σ2, w = 0 for two real shifts and
+                // x = y = Re σ, w = −(Im σ)² for a conjugate pair.
+                let p = 0.5 * (y - x);
+                let q = p * p + w;
+                let z = q.abs().sqrt();
+                let (mu1, mu2) = if q >= 0.0 {
+                    let zz = p + z.copysign(p);
+                    let a = x + zz;
+                    let b = if zz != 0.0 { x - w / zz } else { x + zz };
+                    (Complex::new(a + shift, 0.0), Complex::new(b + shift, 0.0))
+                } else {
+                    (Complex::new(x + p + shift, z), Complex::new(x + p + shift, -z))
+                };
+                if let (Some(s1), Some(s2)) = (nearest(hints, mu1), nearest(hints, mu2)) {
+                    if s1.im != 0.0 {
+                        x = s1.re - shift;
+                        y = x;
+                        w = -s1.im * s1.im;
+                    } else if s2.im != 0.0 {
+                        x = s2.re - shift;
+                        y = x;
+                        w = -s2.im * s2.im;
+                    } else {
+                        x = s1.re - shift;
+                        y = s2.re - shift;
+                        w = 0.0;
+                    }
+                }
+            } else if its == 10 || its == 20 {
                 // Exceptional shift.
                 shift += x;
                 for i in 0..=nn {
@@ -345,7 +401,7 @@ mod tests {
                 // The iteration itself, not its fallback.
                 let hm = nalgebra::linalg::Hessenberg::new(a.clone()).h();
                 let mut h: Vec<f64> = (0..n * n).map(|k| hm[(k / n, k % n)]).collect();
-                let fast = hessenberg_qr(&mut h, n, 30 * n).expect("converges");
+                let fast = hessenberg_qr(&mut h, n, 30 * n, &[]).expect("converges");
                 let slow = eigenvalues(&a).unwrap();
                 assert_eq!(fast.len(), n);
                 let scale = a.norm().max(1.0);
@@ -362,6 +418,47 @@ mod tests {
                 assert!((sum.re - a.trace()).abs() < 1e-10 * scale && sum.im.abs() < 1e-10 * scale);
             }
         }
+    }
+
+    #[test]
+    fn shift_hints_change_the_steps_not_the_eigenvalues() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for n in [2usize, 3, 4, 7, 14, 30] {
+            for trial in 0..4 {
+                let a = DMatrix::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0));
+                let exact = eigenvalues(&a).unwrap();
+                let scale = a.norm().max(1.0);
+                // Exact hints, slightly wrong ones, wrong ones, and a single far-away one.
+                let hint_sets: Vec<Vec<Complex<f64>>> = vec![
+                    exact.clone(),
+                    exact.iter().map(|z| z * (1.0 + 1e-3)).collect(),
+                    (0..n)
+                        .map(|_| Complex::new(rng.gen_range(-2.0..2.0), rng.gen_range(-1.0..1.0)))
+                        .collect(),
+                    vec![Complex::new(1e6, 0.0)],
+                ];
+                for hints in &hint_sets {
+                    let hm = nalgebra::linalg::Hessenberg::new(a.clone()).h();
+                    let mut h: Vec<f64> = (0..n * n).map(|k| hm[(k / n, k % n)]).collect();
+                    let got = hessenberg_qr(&mut h, n, 30 * n, hints).expect("converges");
+                    assert_eq!(got.len(), n);
+                    let d = spectral_distance(&got, &exact);
+                    assert!(d < 1e-9 * scale, "n = {n}, trial {trial}: distance {d:e}");
+                    // Conjugate pairs stay exact conjugates.
+                    for z in got.iter().filter(|z| z.im != 0.0) {
+                        assert!(got.contains(&z.conj()), "n = {n}: {z} without its conjugate");
+                    }
+                }
+            }
+        }
+        // Requested poles of a placement as hints: a rotation-like block and repeated values.
+        let rot = DMatrix::from_row_slice(3, 3, &[0.0, -2.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.5]);
+        let want = [Complex::new(0.0, 2.0), Complex::new(0.0, -2.0), Complex::new(0.5, 0.0)];
+        let got = eigenvalues_with_hints(&rot, &want).unwrap();
+        assert!(spectral_distance(&got, &want) < 1e-14);
+        let nan = [Complex::new(f64::NAN, 0.0)];
+        assert!(spectral_distance(&eigenvalues_with_hints(&rot, &nan).unwrap(), &want) < 1e-14);
     }
 
     #[test]

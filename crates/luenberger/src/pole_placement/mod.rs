@@ -499,11 +499,12 @@ fn build_report(
     options: &PlaceOptions,
 ) -> Result<PlacementReport> {
     let a_cl = a - b * k;
-    // Computed from the returned closed loop (never copied from the construction).
-    let eig = linalg::eigenvalues_only(&a_cl)?;
     // Kept eigenvalues join the targets so that the matching sees the whole spectrum.
     let mut targets: Vec<Complex<f64>> = poles.to_vec();
     targets.extend(meta.kept.iter().copied());
+    // Computed from the returned closed loop (never copied from the construction); the targets
+    // only serve as QR shifts, which changes the steps taken, not what they converge to.
+    let eig = linalg::eigenvalues_with_hints(&a_cl, &targets)?;
     let order = assignment::match_poles(&targets, &eig);
     let achieved: Vec<Complex<f64>> = (0..poles.len()).map(|i| eig[order[i]]).collect();
     let max_err = pole_error(poles, &achieved, options.multiplicity_tolerance);
