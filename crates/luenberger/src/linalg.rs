@@ -452,7 +452,7 @@ mod tests {
                 }
             }
         }
-        // Requested poles of a placement as hints: a rotation-like block and repeated values.
+        // Requested poles of a placement as hints (a rotation block and a real pole), and a NaN hint.
         let rot = DMatrix::from_row_slice(3, 3, &[0.0, -2.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.5]);
         let want = [Complex::new(0.0, 2.0), Complex::new(0.0, -2.0), Complex::new(0.5, 0.0)];
         let got = eigenvalues_with_hints(&rot, &want).unwrap();
