@@ -6,7 +6,8 @@ The problems (Panda with fingers locked, UR5, double pendulum; 8 configurations 
 complex-pair and slow real poles; ZOH, joint-position outputs) are those of
 crates/luenberger-robot/tests/common/observer_cases.rs, written as dual placement problems
 (Ad^T, C^T, poles) by the `robot_observer_cases` example, which this script runs first (cargo
-must be on PATH). For each it runs scipy.signal.place_poles(method='YT') with scipy's defaults
+must be on PATH); `extended_cases` are that file's other designs (continuous observers,
+continuous and discrete state feedback, current-form observers; `--extended`). For each it runs scipy.signal.place_poles(method='YT') with scipy's defaults
 (rtol=1e-3, maxiter=30) and records cond2 of its eigenvector matrix X with unit columns (the same
 measure as tools/scipy_yt_sweep.py's kappa_x), the pole error after an optimal matching, YT's
 iteration count and the time.
@@ -32,15 +33,21 @@ import placement_cases as pc  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 
-with tempfile.TemporaryDirectory() as d:
-    path = os.path.join(d, "robots.json")
-    subprocess.run(["cargo", "run", "--release", "-q", "-p", "luenberger-robot", "--example",
-                    "robot_observer_cases", "--", path], cwd=ROOT, check=True)
-    with open(path) as f:
-        problems = json.load(f)
 
-out = []
-for prob in problems:
+def problems(*flags):
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "robots.json")
+        subprocess.run(["cargo", "run", "--release", "-q", "-p", "luenberger-robot", "--example",
+                        "robot_observer_cases", "--", path, *flags], cwd=ROOT, check=True)
+        with open(path) as f:
+            return json.load(f)
+
+
+def run_yt(probs):
+    return [yt_case(prob) for prob in probs]
+
+
+def yt_case(prob):
     a = np.array(prob["a"])
     b = np.array(prob["b"])
     poles = np.array([complex(re, im) for re, im in prob["poles"]])
@@ -52,7 +59,7 @@ for prob in problems:
         res = scipy.signal.place_poles(a, b, poles, method="YT")
         elapsed = time.perf_counter() - t0
     w = np.linalg.eigvals(a - b @ res.gain_matrix)
-    out.append({
+    row = {
         "label": prob["label"],
         "n": int(a.shape[0]),
         "kappa_x": pc.kappa_unit_columns(res.X),
@@ -60,9 +67,13 @@ for prob in problems:
         "nb_iter": int(res.nb_iter) if np.isfinite(res.nb_iter) else -1,
         "converged_warning": any("Convergence" in str(c.message) for c in caught),
         "seconds": elapsed,
-    })
-    print(prob["label"], f"{out[-1]['kappa_x']:.4e}", out[-1]["nb_iter"], f"{elapsed * 1e3:.1f} ms",
-          flush=True)
+    }
+    print(prob["label"], f"{row['kappa_x']:.4e}", row["nb_iter"], f"{elapsed * 1e3:.1f} ms", flush=True)
+    return row
+
+
+out = run_yt(problems())
+extended = run_yt(problems("--extended"))
 
 doc = {
     "provenance": {
@@ -78,6 +89,7 @@ doc = {
         "timing": "OPENBLAS_NUM_THREADS=" + os.environ.get("OPENBLAS_NUM_THREADS", "unset"),
     },
     "cases": out,
+    "extended_cases": extended,
 }
 target = os.path.join(ROOT, "crates", "luenberger-robot", "tests", "data", "robot_observer_scipy_yt.json")
 with open(target, "w") as f:

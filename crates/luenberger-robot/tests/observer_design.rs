@@ -12,8 +12,8 @@
 
 mod common;
 
-use common::observer_cases::{observer_cases, ObserverCase};
-use luenberger::{observer_gain, Complex, Model, ObserverForm, PlaceOptions};
+use common::observer_cases::{extended_cases, observer_cases, ObserverCase};
+use luenberger::{observer_gain, place, Complex, Model, ObserverForm, PlaceOptions};
 use serde_json::Value;
 use std::collections::BTreeMap;
 
@@ -45,12 +45,16 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-#[test]
-fn robot_observer_gains_match_or_beat_scipy_yt() {
-    let fixture: Value = serde_json::from_str(
+fn fixture() -> Value {
+    serde_json::from_str(
         &std::fs::read_to_string(common::data_dir().join("robot_observer_scipy_yt.json")).unwrap(),
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn robot_observer_gains_match_or_beat_scipy_yt() {
+    let fixture = fixture();
     let expected = fixture["cases"].as_array().unwrap();
     let cases: Vec<ObserverCase> = observer_cases(&common::data_dir().join("robots"));
     assert_eq!(cases.len(), expected.len());
@@ -91,5 +95,40 @@ fn robot_observer_gains_match_or_beat_scipy_yt() {
         println!("{robot} {set}: kappa / YT median {med:.4}, worst {worst:.4}");
         let bound = if robot == "double_pendulum" { 1.03 } else { 1.005 };
         assert!(med <= bound, "{robot} {set}: median kappa ratio {med} to YT above {bound}");
+    }
+}
+
+/// The other designs of `extended_cases` (continuous observers, continuous and discrete state
+/// feedback, current-form observers on the Panda and the UR5) through `place`: poles within
+/// 1e-10 by nalgebra's Schur form, at most 4 sweeps, κ(X) within 2 % of YT's per problem and a
+/// median ratio of at most 1.005 per design (0.990–1.000 at the time of writing; the start the
+/// ascent had before stopped 58–60 % above YT on the continuous designs with complex pairs).
+#[test]
+fn other_robot_designs_match_or_beat_scipy_yt() {
+    let fixture = fixture();
+    let expected = fixture["extended_cases"].as_array().unwrap();
+    let cases = extended_cases(&common::data_dir().join("robots"));
+    assert_eq!(cases.len(), expected.len());
+    let mut ratios: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    for (case, ex) in cases.iter().zip(expected) {
+        assert_eq!(ex["label"].as_str().unwrap(), case.label);
+        let (k, report) = place(&case.a, &case.b, &case.poles, &PlaceOptions::default())
+            .unwrap_or_else(|e| panic!("{}: {e}", case.label));
+        let closed = &case.a - &case.b * &k;
+        let eig: Vec<Complex<f64>> = closed.complex_eigenvalues().iter().copied().collect();
+        let err = pole_error(&eig, &case.poles);
+        assert!(err < 1e-10, "{}: pole error {err:e}", case.label);
+        let kappa = report.eigenvector_condition;
+        let theirs = ex["kappa_x"].as_f64().unwrap();
+        assert!(kappa <= 1.02 * theirs, "{}: kappa {kappa:e} against YT {theirs:e}", case.label);
+        assert!(report.iterations <= 4, "{}: {} sweeps", case.label, report.iterations);
+        let design: Vec<&str> = case.label.split(' ').collect();
+        let key = format!("{} {}", design[0], design[3..].join(" "));
+        ratios.entry(key).or_default().push(kappa / theirs);
+    }
+    for (design, r) in ratios {
+        let (med, worst) = (median(r.clone()), r.iter().copied().fold(0.0, f64::max));
+        println!("{design}: kappa / YT median {med:.4}, worst {worst:.4}");
+        assert!(med <= 1.005, "{design}: median kappa ratio {med} to YT above 1.005");
     }
 }

@@ -1,4 +1,4 @@
-//! The robot observer-gain problems shared by the `robot_observer_cases` example (which writes
+//! The robot placement problems shared by the `robot_observer_cases` example (which writes
 //! them for `tools/gen_robot_observer_yt.py` and `place_cases`) and the `observer_design` test
 //! (which checks our placement on them against the scipy YT fixture).
 //!
@@ -9,11 +9,14 @@
 //! * `real`: 2n distinct real poles 0.80, 0.81, … at dt = 1 ms (the `linearize` bench's choice);
 //! * `pairs`: n complex pairs `exp(s dt)`, `s = ω (−0.7 ± 0.714 i)`, ω = 20, 25, … rad/s, dt = 1 ms;
 //! * `slow`: 2n real poles `exp(−(30 + 5k) dt)` at dt = 10 ms.
+//!
+//! [`extended_cases`] adds other designs (continuous observers, state feedback, current form).
 #![allow(dead_code)]
 
 use luenberger::discretize::{discretize, Method};
 use luenberger::{Complex, DiscreteStateSpace};
 use luenberger_robot::{linearize, load_urdf_file, LinearizeOptions, ModelOptions, Workspace};
+use nalgebra::DMatrix;
 use nalgebra::DVector;
 use std::path::Path;
 
@@ -70,4 +73,60 @@ pub fn observer_cases(robots_dir: &Path) -> Vec<ObserverCase> {
         }
     }
     cases
+}
+
+/// A placement problem `A − B K` with the requested poles (for an observer: the dual pair).
+pub struct PlacementCase {
+    /// `robot config k design`, e.g. `ur5 config 2 continuous feedback pairs`.
+    pub label: String,
+    pub a: DMatrix<f64>,
+    pub b: DMatrix<f64>,
+    pub poles: Vec<Complex<f64>>,
+}
+
+/// Other designs on the Panda (fingers locked) and the UR5, at 4 configurations each
+/// (`q_i = sin(0.37 (7 i + 3 k))`): continuous-time observers (`(Aᵀ, Cᵀ)`, real poles −20, −30, …
+/// and complex pairs `ω (−0.7 ± 0.714 i)`, ω = 10, 15, …), continuous and discrete (ZOH, 1 ms)
+/// state feedback with complex pairs (discrete: `exp(s dt)`, ω = 20, 25, …), and the discrete
+/// current-form observer (`(Adᵀ, (C Ad)ᵀ)`, poles 0.80, 0.81, …).
+pub fn extended_cases(robots_dir: &Path) -> Vec<PlacementCase> {
+    let mut out = Vec::new();
+    let robots: [(&str, Option<Vec<String>>); 2] =
+        [("panda", Some((1..=7).map(|i| format!("panda_joint{i}")).collect())), ("ur5", None)];
+    for (name, joints) in robots {
+        let path = robots_dir.join(format!("{name}.urdf"));
+        let model = load_urdf_file(&path, &ModelOptions { joints, ..ModelOptions::default() })
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut ws = Workspace::new(&model);
+        let n = model.dof();
+        for config in 0..4 {
+            let q = DVector::from_fn(n, |i, _| ((i * 7 + config * 3) as f64 * 0.37).sin());
+            let lin = linearize(&model, &mut ws, &q, &LinearizeOptions::default()).expect("linearize");
+            let (a, b, c) = (lin.system.a(), lin.system.b(), lin.system.c());
+            let real: Vec<Complex<f64>> =
+                (0..2 * n).map(|k| Complex::new(-20.0 - 10.0 * k as f64, 0.0)).collect();
+            let pairs = |dt: Option<f64>| -> Vec<Complex<f64>> {
+                (0..n)
+                    .flat_map(|k| {
+                        let w = if dt.is_some() { 20.0 } else { 10.0 } + 5.0 * k as f64;
+                        let s = Complex::new(-0.7 * w, 0.714 * w);
+                        let p = dt.map_or(s, |h| (s * h).exp());
+                        [p, p.conj()]
+                    })
+                    .collect()
+            };
+            let mut push = |what: &str, a: DMatrix<f64>, b: DMatrix<f64>, poles: Vec<Complex<f64>>| {
+                out.push(PlacementCase { label: format!("{name} config {config} {what}"), a, b, poles })
+            };
+            push("continuous observer real", a.transpose(), c.transpose(), real);
+            push("continuous observer pairs", a.transpose(), c.transpose(), pairs(None));
+            push("continuous feedback pairs", a.clone(), b.clone(), pairs(None));
+            let d = discretize(&lin.system, 1e-3, Method::Zoh).expect("ZOH");
+            push("discrete feedback pairs", d.a().clone(), d.b().clone(), pairs(Some(1e-3)));
+            let z: Vec<Complex<f64>> =
+                (0..2 * n).map(|k| Complex::new(0.80 + 0.01 * k as f64, 0.0)).collect();
+            push("discrete current-form observer real", d.a().transpose(), (d.c() * d.a()).transpose(), z);
+        }
+    }
+    out
 }
