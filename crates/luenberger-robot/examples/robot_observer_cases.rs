@@ -13,13 +13,14 @@
 //!
 //! Usage: `robot_observer_cases OUT.json [--extended]`
 
-#[path = "../tests/common/observer_cases.rs"]
-mod observer_cases;
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::observer_cases;
 
 use luenberger::Complex;
 use nalgebra::DMatrix;
 use serde_json::{json, Value};
-use std::path::Path;
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
     (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
@@ -37,14 +38,10 @@ fn case(label: String, a: &DMatrix<f64>, b: &DMatrix<f64>, poles: &[Complex<f64>
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let out = args.get(1).ok_or("usage: robot_observer_cases OUT.json [--extended]")?;
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/robots");
     let cases: Vec<Value> = if args.iter().any(|a| a == "--extended") {
-        observer_cases::extended_cases(&dir)
-            .iter()
-            .map(|c| case(c.label.clone(), &c.a, &c.b, &c.poles))
-            .collect()
+        observer_cases::extended_cases().iter().map(|c| case(c.label.clone(), &c.a, &c.b, &c.poles)).collect()
     } else {
-        observer_cases::observer_cases(&dir)
+        observer_cases::observer_cases()
             .iter()
             .map(|c| case(c.label.clone(), &c.model.a().transpose(), &c.model.c().transpose(), &c.poles))
             .collect()

@@ -56,7 +56,7 @@ fn fixture() -> Value {
 fn robot_observer_gains_match_or_beat_scipy_yt() {
     let fixture = fixture();
     let expected = fixture["cases"].as_array().unwrap();
-    let cases: Vec<ObserverCase> = observer_cases(&common::data_dir().join("robots"));
+    let cases: Vec<ObserverCase> = observer_cases();
     assert_eq!(cases.len(), expected.len());
     let mut ratios: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
     for (case, ex) in cases.iter().zip(expected) {
@@ -107,7 +107,7 @@ fn robot_observer_gains_match_or_beat_scipy_yt() {
 fn other_robot_designs_match_or_beat_scipy_yt() {
     let fixture = fixture();
     let expected = fixture["extended_cases"].as_array().unwrap();
-    let cases = extended_cases(&common::data_dir().join("robots"));
+    let cases = extended_cases();
     assert_eq!(cases.len(), expected.len());
     let mut ratios: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     for (case, ex) in cases.iter().zip(expected) {

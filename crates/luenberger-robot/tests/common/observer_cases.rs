@@ -13,12 +13,12 @@
 //! [`extended_cases`] adds other designs (continuous observers, state feedback, current form).
 #![allow(dead_code)]
 
+use super::reference_model;
 use luenberger::discretize::{discretize, Method};
 use luenberger::{Complex, DiscreteStateSpace};
-use luenberger_robot::{linearize, load_urdf_file, LinearizeOptions, ModelOptions, Workspace};
+use luenberger_robot::{linearize, LinearizeOptions, Workspace};
 use nalgebra::DMatrix;
 use nalgebra::DVector;
-use std::path::Path;
 
 pub struct ObserverCase {
     /// `robot config k set`, e.g. `panda config 3 pairs`.
@@ -29,12 +29,7 @@ pub struct ObserverCase {
 
 pub const CONFIGS: usize = 8;
 
-pub fn observer_cases(robots_dir: &Path) -> Vec<ObserverCase> {
-    let robots: [(&str, Option<Vec<String>>); 3] = [
-        ("panda", Some((1..=7).map(|i| format!("panda_joint{i}")).collect())),
-        ("ur5", None),
-        ("double_pendulum", None),
-    ];
+pub fn observer_cases() -> Vec<ObserverCase> {
     // xorshift64*: reproducible configurations without a dependency.
     let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
     let mut uniform = move || {
@@ -44,10 +39,8 @@ pub fn observer_cases(robots_dir: &Path) -> Vec<ObserverCase> {
         (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
     };
     let mut cases = Vec::new();
-    for (name, joints) in robots {
-        let path = robots_dir.join(format!("{name}.urdf"));
-        let model = load_urdf_file(&path, &ModelOptions { joints, ..ModelOptions::default() })
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    for name in ["panda", "ur5", "double_pendulum"] {
+        let model = reference_model(name);
         let mut ws = Workspace::new(&model);
         let n = model.dof();
         for config in 0..CONFIGS {
@@ -89,14 +82,10 @@ pub struct PlacementCase {
 /// and complex pairs `ω (−0.7 ± 0.714 i)`, ω = 10, 15, …), continuous and discrete (ZOH, 1 ms)
 /// state feedback with complex pairs (discrete: `exp(s dt)`, ω = 20, 25, …), and the discrete
 /// current-form observer (`(Adᵀ, (C Ad)ᵀ)`, poles 0.80, 0.81, …).
-pub fn extended_cases(robots_dir: &Path) -> Vec<PlacementCase> {
+pub fn extended_cases() -> Vec<PlacementCase> {
     let mut out = Vec::new();
-    let robots: [(&str, Option<Vec<String>>); 2] =
-        [("panda", Some((1..=7).map(|i| format!("panda_joint{i}")).collect())), ("ur5", None)];
-    for (name, joints) in robots {
-        let path = robots_dir.join(format!("{name}.urdf"));
-        let model = load_urdf_file(&path, &ModelOptions { joints, ..ModelOptions::default() })
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    for name in ["panda", "ur5"] {
+        let model = reference_model(name);
         let mut ws = Workspace::new(&model);
         let n = model.dof();
         for config in 0..4 {

@@ -1089,10 +1089,10 @@ fn initial_vectors(items: &[PoleItem], bases: &[Basis], c: usize, attempt: usize
     };
     // First column of each item.
     let mut first_col = Vec::with_capacity(items.len());
-    let mut j = 0;
+    let mut col = 0;
     for it in items {
-        first_col.push(j);
-        j += if matches!(it, PoleItem::Pair(_)) { 2 } else { 1 };
+        first_col.push(col);
+        col += if matches!(it, PoleItem::Pair(_)) { 2 } else { 1 };
     }
     for (i, it) in items.iter().enumerate() {
         let occurrence = (0..i).filter(|&k| items[k] == *it).count();
@@ -1100,7 +1100,7 @@ fn initial_vectors(items: &[PoleItem], bases: &[Basis], c: usize, attempt: usize
         let s = &bases[i];
         let d = s.d;
         // Complex weights c_k of x = S c: a unit vector for a real pole, Fourier weights
-        // e^{iπ k (j + 1) / d} for a pair.
+        // e^{iπ k (j + 1) / d} for a pair, j the pole's starting index (see the doc comment).
         let j = first_col[first] + occurrence;
         let mut weights = vec![ZERO; d];
         if s.is_pair() {
@@ -1118,9 +1118,9 @@ fn initial_vectors(items: &[PoleItem], bases: &[Basis], c: usize, attempt: usize
                 }
             }
         }
-        let j = first_col[i];
+        let col = first_col[i];
         let width = if s.is_pair() { 2 } else { 1 };
-        let block = &mut x[j * c..(j + width) * c];
+        let block = &mut x[col * c..(col + width) * c];
         block.iter_mut().for_each(|v| *v = V::ZERO);
         let (cu, cv) = block.split_at_mut(c);
         for (k, w) in weights.iter().enumerate() {
