@@ -13,7 +13,7 @@ the figure least disturbed by other load on the machine. The Rust side is the re
 example crates/luenberger/examples/expm_timing.rs. scipy runs with OPENBLAS_NUM_THREADS=1
 (set below, before numpy is imported).
 
-Run from the repository root: /work/venv/bin/python tools/bench_expm_vs_scipy.py [--rounds 3]
+Run from the repository root: python3 tools/bench_expm_vs_scipy.py [--rounds 3]
 [--native]. With --native the Rust side is built with RUSTFLAGS="-C target-cpu=native" (AVX2/FMA or
 AVX-512 in our own kernels, as OpenBLAS picks at run time) into target/native, so the default
 build's artefacts are not invalidated; without it, the default x86-64 target (SSE2 in our own

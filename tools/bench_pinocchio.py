@@ -9,7 +9,7 @@ configurations from a temporary JSON file and prints its timings as JSON.
 Pinocchio is timed from Python, so its figure includes the Python call overhead of one binding
 call (measured separately below on pinocchio.neutral, a near-empty binding call, and printed).
 
-Run:  /work/venv/bin/python tools/bench_pinocchio.py [--passes N]
+Run:  python3 tools/bench_pinocchio.py [--passes N]
 """
 
 import argparse

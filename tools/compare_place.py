@@ -5,7 +5,7 @@ kappa(X) (cond2 of the unit-column eigenvectors of A - B K from numpy.linalg.eig
 measure for every tool; ours also prints its own constructed-X kappa) and the speed ratio.
 
 Usage (BLAS single-threaded so the timings compare like with like):
-    OPENBLAS_NUM_THREADS=1 /work/venv/bin/python tools/compare_place.py [--skip-yt-100]
+    OPENBLAS_NUM_THREADS=1 python3 tools/compare_place.py [--skip-yt-100]
 """
 import json
 import os

@@ -1,6 +1,6 @@
 """Writes sweep cases (tools/placement_cases.py) as JSON problems for the place_cases example.
 
-Usage: /work/venv/bin/python tools/dump_cases.py small|large OUT.json
+Usage: python3 tools/dump_cases.py small|large OUT.json
 """
 import json
 import os

@@ -8,10 +8,10 @@ Writes crates/luenberger/tests/data/expm_cases.json and discretize_cases.json.
   answer and its relative error, so the Rust test can require "at least as accurate as scipy".
 * discretize: the published values of scipy's cont2discrete test suite (T2), MATLAB c2d via
   python-control's matlab_test (T3.5), ControlSystems.jl test_discrete (T4.6) and SLICOT MB05ND
-  (T6.6), typed from /work/shared/reference-cases.md with their sources; plus values computed here by
+  (T6.6), typed from reference-cases.md (the shared folder beside the checkout) with their sources; plus values computed here by
   scipy.signal.cont2discrete / python-control sample_system (prewarped Tustin) on further systems.
 
-Run: /work/venv/bin/python tools/gen_discretize_fixtures.py   (needs numpy, scipy, control, mpmath)
+Run: python3 tools/gen_discretize_fixtures.py   (needs numpy, scipy, control, mpmath)
 """
 import datetime
 import json
@@ -107,7 +107,7 @@ def expm_cases():
 
 
 def published_discretize():
-    """Values printed by the sources (see /work/shared/reference-cases.md)."""
+    """Values printed by the sources (see reference-cases.md in the shared folder beside the checkout)."""
     c = []
     t2 = dict(a=[[1, 0], [0, 1]], b=[[0.5], [0.5]], c=[[0.75, 1.0], [1.0, 1.0], [1.0, 0.25]], d=[[0], [0], [-0.33]])
     src = "scipy/signal/tests/test_cont2discrete.py (reference-cases T2)"
@@ -229,7 +229,7 @@ def main():
     with open(os.path.join(OUT, "expm_cases.json"), "w") as fh:
         json.dump(e, fh, indent=1)
     comp, drift = computed_discretize()
-    dz = {"provenance": provenance("published values typed from /work/shared/reference-cases.md (origin = published) "
+    dz = {"provenance": provenance("published values typed from reference-cases.md (the shared folder beside the checkout) (origin = published) "
                                    "and values computed by scipy/python-control (origin = computed)"),
           "cases": published_discretize() + comp,
           "drift_cases": drift}

@@ -11,7 +11,7 @@ without suffix are those rigid-body terms. The `*_damped` fields add viscous dam
 the way luenberger-robot models it, M q'' + C q' + g + D q' = tau, computed from Pinocchio's own
 functions: aba(q, v, tau - D v), and d(q'')/dv = ddq_dv(q, v, tau - D v) - Minv D.
 
-Run:  /work/venv/bin/python tools/gen_pinocchio_fixtures.py
+Run:  python3 tools/gen_pinocchio_fixtures.py
 """
 
 import datetime

@@ -12,7 +12,7 @@ continuous and discrete state feedback, current-form observers; `--extended`). F
 measure as tools/scipy_yt_sweep.py's kappa_x), the pole error after an optimal matching, YT's
 iteration count and the time.
 
-Usage:  OPENBLAS_NUM_THREADS=1 /work/venv/bin/python tools/gen_robot_observer_yt.py
+Usage:  OPENBLAS_NUM_THREADS=1 python3 tools/gen_robot_observer_yt.py
 Writes: crates/luenberger-robot/tests/data/robot_observer_scipy_yt.json
 """
 import datetime

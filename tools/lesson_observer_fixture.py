@@ -10,7 +10,7 @@ The lesson orders the state per joint, [q1, qd1, q2, qd2]; luenberger orders it 
 [q1, q2, qd1, qd2]. The matrices are written in our order (P x with the permutation below) and
 the permutation is stored, so the Rust test needs no reordering.
 
-Run: /work/venv/bin/python tools/lesson_observer_fixture.py
+Run: python3 tools/lesson_observer_fixture.py
 Writes crates/luenberger-runtime/tests/data/lesson_2dof.json.
 """
 import datetime

@@ -2,8 +2,8 @@
 random sweep of tools/placement_cases.py and commits its numbers as a fixture for the Rust tests.
 
 Usage (single-threaded BLAS so the timings mean something):
-    OPENBLAS_NUM_THREADS=1 /work/venv/bin/python tools/scipy_yt_sweep.py small
-    OPENBLAS_NUM_THREADS=1 /work/venv/bin/python tools/scipy_yt_sweep.py large   # minutes per case
+    OPENBLAS_NUM_THREADS=1 python3 tools/scipy_yt_sweep.py small
+    OPENBLAS_NUM_THREADS=1 python3 tools/scipy_yt_sweep.py large   # minutes per case
 
 Writes crates/luenberger/tests/data/random_sweep_scipy_yt_{small,large}.json.
 kappa_x is cond2 of scipy's returned eigenvector matrix X (columns scaled to unit norm),

@@ -1,6 +1,6 @@
 //! Human-readable formatting shared by the subcommands: matrices, complex numbers, verdict lines.
 
-use luenberger::observability::{ModeVerdict, PairReport, Property};
+use luenberger::analysis::{ModeVerdict, PairReport, Property};
 use luenberger::{Complex, DMatrix};
 use std::fmt::Write as _;
 

@@ -104,7 +104,8 @@ fn design_goes_from_the_urdf_to_observer_gains_in_one_command() {
     // The error dynamics Ad − L C have the requested poles z = exp(s Ts), s = −50 … −115 rad/s.
     let model = obs.model.clone();
     let err_dyn = model.a() - &obs.gain * model.c();
-    let mut got: Vec<f64> = luenberger::linalg::eigenvalues(&err_dyn).unwrap().iter().map(|z| z.re).collect();
+    let mut got: Vec<f64> =
+        luenberger::analysis::eigenvalues(&err_dyn).unwrap().iter().map(|z| z.re).collect();
     got.sort_by(f64::total_cmp);
     let mut want: Vec<f64> = (0..14).map(|k| (-(50.0 + 5.0 * k as f64) * 1e-3).exp()).collect();
     want.sort_by(f64::total_cmp);

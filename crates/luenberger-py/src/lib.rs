@@ -4,10 +4,10 @@
 //! `python/luenberger/__init__.py`. Reports cross the boundary as JSON text (the design crate's
 //! serde form) and become Python objects there.
 
+use luenberger::analysis::{self, AnalysisOptions};
+use luenberger::design::{PartialPlacement, PlaceOptions};
 use luenberger::discretize::{discretize, Method};
-use luenberger::observability::{self, AnalysisOptions};
-use luenberger::pole_placement::{PartialPlacement, PlaceOptions, TimeDomain};
-use luenberger::reduced_order;
+use luenberger::TimeDomain;
 use luenberger::{
     Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm, PlacementMethod,
 };
@@ -129,13 +129,13 @@ fn c2d<'py>(
 /// Controllability matrix [B, AB, ..., A^(n-1) B].
 #[pyfunction]
 fn ctrb<'py>(py: Python<'py>, a: Array2<'py>, b: Array2<'py>) -> PyResult<Out2<'py>> {
-    Ok(to_py(py, &observability::ctrb(&mat(&a), &mat(&b)).map_err(err)?))
+    Ok(to_py(py, &analysis::ctrb(&mat(&a), &mat(&b)).map_err(err)?))
 }
 
 /// Observability matrix [C; CA; ...; C A^(n-1)].
 #[pyfunction]
 fn obsv<'py>(py: Python<'py>, a: Array2<'py>, c: Array2<'py>) -> PyResult<Out2<'py>> {
-    Ok(to_py(py, &observability::obsv(&mat(&a), &mat(&c)).map_err(err)?))
+    Ok(to_py(py, &analysis::obsv(&mat(&a), &mat(&c)).map_err(err)?))
 }
 
 fn options(
@@ -172,11 +172,10 @@ fn observability_report(
     let opts = options(rank_tol, pbh_tol, staircase_tol, margin);
     let report = py
         .detach(|| match dt {
-            None => {
-                ContinuousStateSpace::new(a, b, c, None).and_then(|m| observability::observability(&m, &opts))
+            None => ContinuousStateSpace::new(a, b, c, None).and_then(|m| analysis::observability(&m, &opts)),
+            Some(ts) => {
+                DiscreteStateSpace::new(a, b, c, None, ts).and_then(|m| analysis::observability(&m, &opts))
             }
-            Some(ts) => DiscreteStateSpace::new(a, b, c, None, ts)
-                .and_then(|m| observability::observability(&m, &opts)),
         })
         .map_err(err)?;
     json(&report)
@@ -201,10 +200,12 @@ fn controllability_report(
     let opts = options(rank_tol, pbh_tol, staircase_tol, margin);
     let report = py
         .detach(|| match dt {
-            None => ContinuousStateSpace::new(a, b, c, None)
-                .and_then(|m| observability::controllability(&m, &opts)),
-            Some(ts) => DiscreteStateSpace::new(a, b, c, None, ts)
-                .and_then(|m| observability::controllability(&m, &opts)),
+            None => {
+                ContinuousStateSpace::new(a, b, c, None).and_then(|m| analysis::controllability(&m, &opts))
+            }
+            Some(ts) => {
+                DiscreteStateSpace::new(a, b, c, None, ts).and_then(|m| analysis::controllability(&m, &opts))
+            }
         })
         .map_err(err)?;
     json(&report)
@@ -327,7 +328,7 @@ fn reduced_observer_gain<'py>(
     let (design, form) = py
         .detach(|| {
             let model = design_model(a, b, c, dt)?;
-            let design = reduced_order::reduced_order_observer(&model, &p, &opts)?;
+            let design = luenberger::reduced_order_observer(&model, &p, &opts)?;
             let form = design.gopinath_form()?;
             Ok::<_, luenberger::Error>((design, form))
         })
@@ -352,7 +353,7 @@ fn faster_poles<'py>(
 ) -> PyResult<(Out1<'py>, Out1<'py>)> {
     let p = poles(&poles_re, &poles_im)?;
     let domain = if discrete { TimeDomain::Discrete } else { TimeDomain::Continuous };
-    let out = luenberger::observer::faster_poles(&p, factor, domain).map_err(err)?;
+    let out = luenberger::design::faster_poles(&p, factor, domain).map_err(err)?;
     let re: Vec<f64> = out.iter().map(|z| z.re).collect();
     let im: Vec<f64> = out.iter().map(|z| z.im).collect();
     Ok((re.into_pyarray(py), im.into_pyarray(py)))

@@ -3,8 +3,8 @@
 //! same matrices is `tools/bench_expm_vs_scipy.py`.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use luenberger::discretize::expm;
 use luenberger::discretize::{discretize, Method};
-use luenberger::expm::expm;
 use luenberger::{ContinuousStateSpace, DMatrix};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

@@ -3,8 +3,8 @@
 //! script can compare against scipy in the same run. Run in release mode:
 //! `cargo run --release -p luenberger --example expm_timing -- cases.json`.
 
+use luenberger::discretize::expm;
 use luenberger::discretize::{discretize, Method};
-use luenberger::expm::expm;
 use luenberger::{ContinuousStateSpace, DMatrix};
 use serde_json::{json, Value};
 use std::time::Instant;

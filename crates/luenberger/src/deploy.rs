@@ -173,7 +173,7 @@ pub(crate) fn operating_point<const NX: usize, const NU: usize, const NY: usize>
 ///
 /// # Examples
 /// ```
-/// use luenberger::{deploy, reduced_order::reduced_order_observer, Complex, DiscreteStateSpace, Model, PlaceOptions};
+/// use luenberger::{deploy, reduced_order_observer, Complex, DiscreteStateSpace, Model, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
 /// let d = reduced_order_observer(&Model::Discrete(sys), &[Complex::new(0.0, 0.0)], &PlaceOptions::default())?;

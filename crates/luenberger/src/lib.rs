@@ -2,41 +2,59 @@
 //!
 //! Design of state observers and state feedback for robot control: state-space models, exact
 //! discretization, observability analysis with margins, robust pole placement by duality,
-//! steady-state Kalman gains, and verification of the result.
+//! and verification of the result.
 //!
 //! Conventions (see `docs/conventions.md`): state feedback `u = −K x` with closed loop `A − B K`;
 //! observer error dynamics `A − L C`; predictor form
 //! `x̂[k+1] = Ad x̂[k] + Bd u[k] + L (y[k] − C x̂[k] − D u[k])`; joint-space state order `[q; q̇]`.
+//!
+//! The modules follow the data flow, one folder per stage, each depending only on the stages
+//! before it (see `docs/architecture.md`):
+//!
+//! | stage | module | what |
+//! |---|---|---|
+//! | 1 | [`model`] | continuous and discrete state-space types, operating point, time domain |
+//! | 2 | [`discretize`] | matrix exponential; ZOH, FOH, Tustin, Euler |
+//! | 3 | [`analysis`] | Kalman matrices, PBH per mode, staircase, Gramians |
+//! | 4 | [`design`] | pole placement, observer and state-feedback gains, reduced-order observers |
+//! | 5 | [`verify`] | separation check and simulation |
+//! | 6 | [`deploy`] | the checked conversion into the `no_std` runtime |
+//!
+//! Every pipeline verb is also at the crate root: [`discretize()`], [`observability`],
+//! [`controllability`], [`place`], [`observer_gain`], [`state_feedback`],
+//! [`reduced_order_observer`], [`separation`], [`simulate_observer`].
 #![deny(missing_docs)]
 
-pub mod closed_loop;
+pub mod analysis;
 pub mod deploy;
 pub mod design;
 pub mod discretize;
-pub mod domain;
 pub mod error;
-pub mod expm;
-pub mod gramian;
-pub mod linalg;
-mod lu_blocked;
-pub mod observability;
-pub mod observer;
-pub mod pole_placement;
-pub mod reduced_order;
+pub(crate) mod linalg;
+pub mod model;
 pub mod serde_rows;
-pub mod simulate;
-pub mod state_feedback;
-pub mod state_space;
 pub mod validate;
+pub mod verify;
 
-pub use closed_loop::{separation, SeparationReport};
+// Crate-internal names of the modules before the stage folders, so that code written against the
+// flat layout keeps compiling while the stages settle. Not public.
+#[allow(unused_imports)]
+pub(crate) use analysis::gramian;
+#[allow(unused_imports)]
+pub(crate) use design::{observer, pole_placement, reduced_order};
+#[allow(unused_imports)]
+pub(crate) use model::{domain, state_space};
+#[allow(unused_imports)]
+pub(crate) use verify::{separation as closed_loop, simulate};
+
+pub use analysis::{controllability, ctrb, observability, obsv, AnalysisOptions, PairReport, Staircase};
 pub use design::{
-    Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport, StateFeedbackDesign,
+    deadbeat_observer, faster_poles, observer_gain, place, reduced_order_observer, state_feedback, Model,
+    ObserverDesign, ObserverForm, PlaceOptions, PlacementMethod, PlacementReport, ReducedObserverDesign,
+    StateFeedbackDesign,
 };
-pub use domain::TimeDomain;
+pub use discretize::{discretize, expm, Method};
 pub use error::{Error, Result};
+pub use model::{ContinuousStateSpace, DiscreteStateSpace, OperatingPoint, TimeDomain};
 pub use nalgebra::{Complex, DMatrix, DVector};
-pub use observer::{deadbeat_observer, faster_poles, observer_gain};
-pub use pole_placement::{place, PlaceOptions};
-pub use state_feedback::state_feedback;
-pub use state_space::{ContinuousStateSpace, DiscreteStateSpace, OperatingPoint};
+pub use verify::{separation, simulate_observer, SeparationReport};

@@ -2,9 +2,9 @@
 //! lesson experiment on the deployed observer in both forms, and the closed loop of the deployed
 //! observer-based controller, whose plant + observer poles are the union of the designed ones.
 
-use luenberger::simulate::simulate_observer;
+use luenberger::verify::simulate_observer;
 use luenberger::{
-    deploy, linalg, observer_gain, state_feedback, Complex, DiscreteStateSpace, Model, ObserverForm,
+    analysis, deploy, observer_gain, state_feedback, Complex, DiscreteStateSpace, Model, ObserverForm,
     PlaceOptions,
 };
 use nalgebra::{DMatrix, DVector};
@@ -95,7 +95,7 @@ fn deployed_controller_closed_loop_has_the_designed_poles() {
             loop_map[(4 + i, col)] = xhat[i];
         }
     }
-    let mut eig: Vec<f64> = linalg::eigenvalues(&loop_map).unwrap().iter().map(|z| z.re).collect();
+    let mut eig: Vec<f64> = analysis::eigenvalues(&loop_map).unwrap().iter().map(|z| z.re).collect();
     eig.sort_by(f64::total_cmp);
     let expected = [0.3, 0.35, 0.4, 0.45, 0.9, 0.91, 0.92, 0.93];
     for (e, x) in eig.iter().zip(expected) {

@@ -4,7 +4,7 @@
 mod common;
 
 use common::{fixture, mat, rel1};
-use luenberger::expm::{expm, expm_with_info};
+use luenberger::discretize::{expm, expm_with_info};
 use nalgebra::{dmatrix, DMatrix};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -1,8 +1,8 @@
 //! Lyapunov/Stein solvers and Gramians: python-control's published Gramians (statefbk_test.py,
 //! reference-cases T3.2), residuals on random stable systems, and the unstable-system error.
 
+use luenberger::analysis::*;
 use luenberger::discretize::{discretize, Method};
-use luenberger::gramian::*;
 use luenberger::{ContinuousStateSpace, DMatrix, Error};
 use nalgebra::dmatrix;
 use rand::{Rng, SeedableRng};
@@ -52,7 +52,7 @@ fn residuals_are_small_on_random_stable_systems() {
         let n = rng.gen_range(1..12);
         let mut a = DMatrix::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0));
         // Shift to make it stable (continuous) with some complex pairs left.
-        let ev = luenberger::linalg::eigenvalues(&a).unwrap();
+        let ev = luenberger::analysis::eigenvalues(&a).unwrap();
         let shift = ev.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max) + 0.5;
         for i in 0..n {
             a[(i, i)] -= shift;
@@ -64,7 +64,7 @@ fn residuals_are_small_on_random_stable_systems() {
         let scale = a.norm() * x.norm() + q.norm();
         assert!(res.amax() < 1e-13 * scale, "trial {trial}: continuous residual {:e}", res.amax());
         // Discrete: scale A into the unit disk.
-        let rho = luenberger::linalg::eigenvalues(&a).unwrap().iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let rho = luenberger::analysis::eigenvalues(&a).unwrap().iter().map(|l| l.norm()).fold(0.0, f64::max);
         let ad = &a * (0.95 / rho);
         let x = stein(&ad, &q).unwrap();
         let res = &ad * &x * ad.transpose() - &x + &q;

@@ -2,9 +2,9 @@
 //! staircase results (SLICOT AB01ND/AB01OD examples), and invariants on random systems (duality,
 //! planted unobservable modes, orthogonality of the staircase transformation).
 
+use luenberger::analysis::*;
 use luenberger::discretize::{discretize, Method};
-use luenberger::observability::*;
-use luenberger::{Complex, ContinuousStateSpace, DMatrix, Model};
+use luenberger::{Complex, ContinuousStateSpace, DMatrix, Model, TimeDomain};
 use nalgebra::dmatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -105,7 +105,7 @@ fn slicot_ab01nd_staircase_example() {
     assert!(s.a.view((2, 0), (1, 2)).amax() == 0.0 && s.io.row(2).amax() == 0.0);
     assert!((s.a[(2, 2)] + 2.0).abs() < 1e-14);
     // The published Acont has eigenvalues {-3, -1} (triangular, printed to 4 decimals).
-    let mut ev = luenberger::linalg::eigenvalues(&s.a.view((0, 0), (2, 2)).into_owned()).unwrap();
+    let mut ev = luenberger::analysis::eigenvalues(&s.a.view((0, 0), (2, 2)).into_owned()).unwrap();
     ev.sort_by(|x, y| x.re.total_cmp(&y.re));
     assert!(
         (ev[0] - Complex::new(-3.0, 0.0)).norm() < 1e-13 && (ev[1] - Complex::new(-1.0, 0.0)).norm() < 1e-13
@@ -150,8 +150,8 @@ fn slicot_ab01od_staircase_block_sizes() {
     // 47.6865, 3.2480 (an orthogonal transformation is unique up to signs/rotations in the block,
     // so compare the invariant singular values of that block instead).
     let top = s.io.rows(0, 2).into_owned();
-    let sv = luenberger::linalg::singular_values(&top);
-    let published = luenberger::linalg::singular_values(&dmatrix![31.1199, 47.6865; 3.2480, 0.0]);
+    let sv = luenberger::analysis::singular_values(&top);
+    let published = luenberger::analysis::singular_values(&dmatrix![31.1199, 47.6865; 3.2480, 0.0]);
     assert!(
         (sv[0] - published[0]).abs() < 1e-3 && (sv[1] - published[1]).abs() < 1e-3,
         "{sv:?} vs {published:?}"

@@ -1,4 +1,4 @@
-//! Reference cases from public test suites (see /work/shared/reference-cases.md for the data and
+//! Reference cases from public test suites (see `reference-cases.md` in the shared folder beside the checkout for the data and
 //! sources): scipy `place_poles` (T1), python-control `place_varga` (T3.3), ControlSystems.jl
 //! `place` (T4.1–T4.4), SLICOT SB01BD/SB01DD/SB01MD (T6.1–T6.3), issue/doc cases (T7.1–T7.5).
 //! Poles are checked on eigenvalues at the source's tolerance (scipy: rtol = atol = 1e-8) or, for
@@ -7,7 +7,8 @@
 mod common;
 
 use common::*;
-use luenberger::pole_placement::{PartialPlacement, TimeDomain};
+use luenberger::design::PartialPlacement;
+use luenberger::TimeDomain;
 use luenberger::{
     observer_gain, place, Complex, ContinuousStateSpace, DMatrix, Model, ObserverForm, PlaceOptions,
     PlacementMethod,
@@ -405,7 +406,7 @@ fn t4_4_deadbeat() {
     for form in [ObserverForm::Predictor, ObserverForm::Current] {
         let o = luenberger::deadbeat_observer(&Model::Discrete(sys.clone()), form, &PlaceOptions::default())
             .unwrap();
-        let e = luenberger::observer::error_dynamics(&o);
+        let e = luenberger::design::error_dynamics(&o);
         assert!((&e * &e).norm() <= 1e-12, "{form:?}: {e}");
     }
 }
@@ -422,7 +423,7 @@ fn t6_1_sb01bd_partial_placement() {
     let (k, rep) = place(&a, &b, &p, &o).unwrap();
     assert!(rep.max_relative_pole_error <= 1e-8);
     let open: Vec<Complex<f64>> =
-        luenberger::linalg::eigenvalues(&a).unwrap().into_iter().filter(|l| l.re < -0.4).collect();
+        luenberger::analysis::eigenvalues(&a).unwrap().into_iter().filter(|l| l.re < -0.4).collect();
     assert_eq!(open.len(), 2);
     let mut all = p.to_vec();
     all.extend(open.iter().copied());

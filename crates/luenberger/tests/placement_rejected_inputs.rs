@@ -3,7 +3,8 @@
 mod common;
 
 use common::{c, reals};
-use luenberger::pole_placement::{PartialPlacement, TimeDomain};
+use luenberger::design::PartialPlacement;
+use luenberger::TimeDomain;
 use luenberger::{
     observer_gain, place, state_feedback, Complex, ContinuousStateSpace, DMatrix, Error, Model, ObserverForm,
     PlaceOptions, PlacementMethod,

@@ -1,12 +1,12 @@
 //! Every kind of bad input gets a typed error naming the culprit, never a panic.
 
-use luenberger::discretize::{discretize, Method};
-use luenberger::expm::expm;
-use luenberger::gramian::{lyapunov, stein};
-use luenberger::observability::{
-    ctrb, observability, obsv, pbh_modes, staircase_controllability, AnalysisOptions, TimeDomain,
+use luenberger::analysis::{
+    ctrb, observability, obsv, pbh_modes, staircase_controllability, AnalysisOptions,
 };
-use luenberger::{ContinuousStateSpace, DMatrix, DiscreteStateSpace, Error};
+use luenberger::analysis::{lyapunov, stein};
+use luenberger::discretize::expm;
+use luenberger::discretize::{discretize, Method};
+use luenberger::{ContinuousStateSpace, DMatrix, DiscreteStateSpace, Error, TimeDomain};
 use nalgebra::dmatrix;
 
 fn joint() -> ContinuousStateSpace {

@@ -5,8 +5,8 @@ use crate::design_file;
 use crate::report;
 use crate::CliError;
 use clap::Args;
-use luenberger::observability::{controllability, observability, AnalysisOptions, PairReport};
-use luenberger::{linalg, Model};
+use luenberger::analysis::{controllability, observability, AnalysisOptions, PairReport};
+use luenberger::{analysis, Model};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -50,7 +50,7 @@ pub struct AnalyzeOutput {
 }
 
 fn analyse(model: Model, opts: &AnalysisOptions) -> Result<ModelAnalysis, CliError> {
-    let eigenvalues = linalg::eigenvalues(model.a())?;
+    let eigenvalues = analysis::eigenvalues(model.a())?;
     let observability = observability(&model, opts)?;
     let controllability = controllability(&model, opts)?;
     Ok(ModelAnalysis { model, eigenvalues, observability, controllability })

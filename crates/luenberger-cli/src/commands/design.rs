@@ -25,8 +25,8 @@ use crate::design_file::{self, DesignFile, FileError};
 use crate::report;
 use crate::CliError;
 use clap::Args;
-use luenberger::closed_loop::{separation, SeparationReport};
-use luenberger::pole_placement::TimeDomain;
+use luenberger::verify::{separation, SeparationReport};
+use luenberger::TimeDomain;
 use luenberger::{
     faster_poles, observer_gain, state_feedback, Complex, Model, ObserverDesign, ObserverForm, PlaceOptions,
     PlacementMethod, PlacementReport, StateFeedbackDesign,

@@ -120,7 +120,7 @@ pub fn reals(v: &[f64]) -> Vec<Complex<f64>> {
 
 /// Every requested pole has a distinct eigenvalue of `m` within `rtol·|p| + atol` (scipy's check).
 pub fn assert_poles(m: &DMatrix<f64>, poles: &[Complex<f64>], rtol: f64, atol: f64) {
-    let eig = luenberger::linalg::eigenvalues(m).unwrap();
+    let eig = luenberger::analysis::eigenvalues(m).unwrap();
     assert_eq!(eig.len(), poles.len());
     let mut used = vec![false; eig.len()];
     // Greedy on sorted distances is enough for the well-separated sets used here.

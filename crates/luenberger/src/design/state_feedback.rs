@@ -10,7 +10,7 @@ use nalgebra::Complex;
 ///
 /// Convention: `u = −K x`. When to use: the controller half of an observer-based controller;
 /// pair it with [`crate::observer::observer_gain`] and check the loop with
-/// [`crate::closed_loop::separation`]. Requested poles outside the stable region are allowed and
+/// [`crate::verify::separation`]. Requested poles outside the stable region are allowed and
 /// warned.
 ///
 /// # Errors
@@ -18,7 +18,7 @@ use nalgebra::Complex;
 ///
 /// # Examples
 /// ```
-/// use luenberger::{state_feedback::state_feedback, Complex, DiscreteStateSpace, Model, PlaceOptions};
+/// use luenberger::{state_feedback, Complex, DiscreteStateSpace, Model, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// // Discrete double integrator (Ts = 1), poles 0.78 ± 0.18j: MATLAB gives K = [0.0808, 0.3996].
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 1.0; 0.0, 1.0], dmatrix![0.5; 1.0], dmatrix![1.0, 0.0], None, 1.0)?;

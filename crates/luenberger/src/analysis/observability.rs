@@ -35,7 +35,7 @@ use crate::validate;
 use nalgebra::{Complex, DMatrix, SVD};
 use serde::{Deserialize, Serialize};
 
-pub use crate::domain::TimeDomain;
+pub(crate) use crate::model::TimeDomain;
 
 /// The models the analysis accepts: anything with `(A, B, C)` and a time domain.
 pub trait LinearModel {
@@ -172,7 +172,7 @@ pub fn rank_report(m: &DMatrix<f64>, required: usize, tol: Option<f64>) -> RankR
 ///
 /// # Examples
 /// ```
-/// use luenberger::observability::ctrb;
+/// use luenberger::analysis::ctrb;
 /// use nalgebra::dmatrix;
 /// let c = ctrb(&dmatrix![1.0, 2.0; 3.0, 4.0], &dmatrix![5.0; 7.0])?;
 /// assert_eq!(c, dmatrix![5.0, 19.0; 7.0, 43.0]);
@@ -199,7 +199,7 @@ pub fn ctrb(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 ///
 /// # Examples
 /// ```
-/// use luenberger::observability::obsv;
+/// use luenberger::analysis::obsv;
 /// use nalgebra::dmatrix;
 /// let o = obsv(&dmatrix![1.0, 2.0; 3.0, 4.0], &dmatrix![5.0, 7.0])?;
 /// assert_eq!(o, dmatrix![5.0, 7.0; 26.0, 38.0]);
@@ -362,7 +362,7 @@ impl PairReport {
 ///
 /// # Examples
 /// ```
-/// use luenberger::observability::{observability, AnalysisOptions};
+/// use luenberger::analysis::{observability, AnalysisOptions};
 /// use luenberger::ContinuousStateSpace;
 /// use nalgebra::dmatrix;
 /// // The lesson's joint: position measured, velocity reconstructed.
@@ -531,7 +531,7 @@ pub struct Staircase {
 ///
 /// # Examples
 /// ```
-/// use luenberger::observability::staircase_controllability;
+/// use luenberger::analysis::staircase_controllability;
 /// use nalgebra::dmatrix;
 /// // x2 is not reachable from u.
 /// let s = staircase_controllability(&dmatrix![-1.0, 0.0; 0.0, -2.0], &dmatrix![1.0; 0.0], None)?;

@@ -20,9 +20,10 @@
 //! * G. Kitagawa, "An algorithm for solving the matrix equation X = F X Fᵀ + S", Int. J. Control
 //!   25(5), 1977 (the Stein equation on the Schur form).
 
+use crate::analysis::LinearModel;
 use crate::error::{Error, Result};
 use crate::linalg;
-use crate::observability::{LinearModel, TimeDomain};
+use crate::model::TimeDomain;
 use crate::validate;
 use nalgebra::DMatrix;
 
@@ -39,7 +40,7 @@ use nalgebra::DMatrix;
 ///
 /// # Examples
 /// ```
-/// use luenberger::gramian::lyapunov;
+/// use luenberger::analysis::lyapunov;
 /// use nalgebra::dmatrix;
 /// let x = lyapunov(&dmatrix![-1.0, 0.0; 0.0, -2.0], &dmatrix![2.0, 0.0; 0.0, 4.0])?;
 /// assert!((x - dmatrix![1.0, 0.0; 0.0, 1.0]).amax() < 1e-15);
@@ -56,7 +57,7 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 ///
 /// # Examples
 /// ```
-/// use luenberger::gramian::stein;
+/// use luenberger::analysis::stein;
 /// use nalgebra::dmatrix;
 /// // Scalar: x = q / (1 − a²).
 /// let x = stein(&dmatrix![0.5], &dmatrix![3.0])?;

@@ -11,7 +11,8 @@
 
 use crate::design::{Model, ObserverDesign, ObserverForm};
 use crate::error::{Error, Result};
-use crate::pole_placement::{format_poles, place, PlaceOptions, TimeDomain};
+use crate::model::TimeDomain;
+use crate::pole_placement::{format_poles, place, PlaceOptions};
 use nalgebra::{Complex, DMatrix};
 
 /// Designs an observer gain whose error dynamics have the requested poles.
@@ -31,7 +32,7 @@ use nalgebra::{Complex, DMatrix};
 ///
 /// # Examples
 /// ```
-/// use luenberger::{observer::observer_gain, Complex, ContinuousStateSpace, Model, ObserverForm, PlaceOptions};
+/// use luenberger::{observer_gain, Complex, ContinuousStateSpace, Model, ObserverForm, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// // ControlSystems.jl test: double integrator, observer poles at -2, -2 gives L = [4; 4].
 /// let sys = ContinuousStateSpace::new(dmatrix![0.0, 1.0; 0.0, 0.0], dmatrix![0.0; 1.0], dmatrix![1.0, 0.0], None)?;
@@ -105,7 +106,7 @@ pub fn domain_of(model: &Model) -> TimeDomain {
 ///
 /// # Examples
 /// ```
-/// use luenberger::{observer::faster_poles, pole_placement::TimeDomain, Complex};
+/// use luenberger::{faster_poles, Complex, TimeDomain};
 /// let z = faster_poles(&[Complex::new(0.9, 0.0)], 2.0, TimeDomain::Discrete)?;
 /// assert!((z[0].re - 0.81).abs() < 1e-15);
 /// # Ok::<(), luenberger::Error>(())

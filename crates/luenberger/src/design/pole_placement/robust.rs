@@ -68,9 +68,9 @@
 // Guards are written `!(x > t)` on purpose: a NaN must take the rejecting branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::eigenvectors::condition_real;
 use super::{InputBasis, MethodOutcome, PlaceOptions, PoleItem};
 use crate::error::{Error, Result};
+use crate::linalg::eigenvectors::condition_real;
 use nalgebra::{Complex, ComplexField, DMatrix};
 use wide::f64x4;
 
@@ -534,7 +534,7 @@ impl Workspace {
         for c in 0..n {
             self.inv[c * n + c] = 1.0;
         }
-        if !crate::lu_blocked::solve_in_place(&mut self.lu, n, &mut self.inv)
+        if !crate::linalg::lu::solve_in_place(&mut self.lu, n, &mut self.inv)
             || !self.inv.iter().all(|v| v.is_finite())
         {
             return false;

@@ -18,10 +18,10 @@
 // Guards are written `!(x > t)` on purpose: a NaN must take the rejecting branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::swap::SchurState;
 use super::{MethodOutcome, PlaceOptions, PoleItem};
 use crate::error::{Error, Result};
 use crate::linalg;
+use crate::linalg::swap::SchurState;
 use nalgebra::{Complex, DMatrix};
 
 pub(crate) fn place_schur(

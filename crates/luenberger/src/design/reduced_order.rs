@@ -105,7 +105,7 @@ impl ReducedObserverDesign {
 ///
 /// # Examples
 /// ```
-/// use luenberger::reduced_order::reduced_order_observer;
+/// use luenberger::design::reduced_order_observer;
 /// use luenberger::{Complex, DiscreteStateSpace, Model, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// // Discrete double integrator, position measured: one pole for the velocity error.

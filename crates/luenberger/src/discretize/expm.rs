@@ -104,7 +104,7 @@ const B13: [f64; 14] = [
 ///
 /// # Examples
 /// ```
-/// use luenberger::expm::expm;
+/// use luenberger::discretize::expm;
 /// use nalgebra::dmatrix;
 /// // A nilpotent matrix: e^A = I + A exactly.
 /// let e = expm(&dmatrix![0.0, 2.0; 0.0, 0.0])?;
@@ -662,8 +662,8 @@ fn solve_and_square(
         *qi = vi - ui;
     }
     let solved = match kernel {
-        Kernel::Auto => crate::lu_blocked::solve_in_place(q, n, &mut u),
-        Kernel::General => crate::lu_blocked::solve_general(q, n, &mut u),
+        Kernel::Auto => crate::linalg::lu::solve_in_place(q, n, &mut u),
+        Kernel::General => crate::linalg::lu::solve_general(q, n, &mut u),
     };
     if !solved {
         return Err(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 });

@@ -27,13 +27,11 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod ackermann;
-mod assignment;
-mod eigenvectors;
 pub mod robust;
 pub mod schur;
-mod swap;
 
-pub(crate) use assignment::match_poles;
+pub(crate) use crate::linalg::assignment::match_poles;
+use crate::linalg::{assignment, eigenvectors};
 
 use crate::design::{PlacementMethod, PlacementReport};
 use crate::error::{Error, Result};
@@ -42,7 +40,7 @@ use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 use std::str::FromStr;
 
-pub use crate::domain::TimeDomain;
+pub(crate) use crate::model::TimeDomain;
 
 /// Partial placement (Schur method only, as SLICOT SB01BD): eigenvalues of `A` inside the region
 /// `Re λ < alpha` (continuous) or `|λ| < alpha` (discrete) are left where they are; the poles given
@@ -384,7 +382,7 @@ pub(crate) struct MethodOutcome {
 ///
 /// # Examples
 /// ```
-/// use luenberger::pole_placement::{place, PlaceOptions};
+/// use luenberger::design::{place, PlaceOptions};
 /// use luenberger::Complex;
 /// use nalgebra::dmatrix;
 /// // Double integrator, poles at -1 +- 1j.

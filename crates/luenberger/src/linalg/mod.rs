@@ -1,5 +1,12 @@
-//! Small dense kernels shared by the algorithms: eigenvalues with a bounded iteration, singular
-//! values, the machine epsilon. Anything here is a thin, checked layer over nalgebra.
+//! Crate-private numerics shared by the stages: eigenvalues with a bounded iteration, singular
+//! values and rank tolerances, eigenvector condition numbers, the blocked LU solve, the swap of
+//! diagonal blocks in a real Schur form, and the assignment of computed eigenvalues to requested
+//! poles. Anything here is a thin, checked layer over nalgebra or an algorithm nalgebra lacks.
+
+pub(crate) mod assignment;
+pub(crate) mod eigenvectors;
+pub(crate) mod lu;
+pub(crate) mod swap;
 
 use crate::error::{Error, Result};
 use nalgebra::{Complex, DMatrix, Schur};
@@ -83,6 +90,7 @@ pub fn pbh_sigma_min(a: &DMatrix<f64>, c: &DMatrix<f64>, lambda: Complex<f64>) -
 ///
 /// # Errors
 /// [`Error::NoConvergence`] if the fallback also fails.
+#[cfg(test)]
 pub fn eigenvalues_only(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
     eigenvalues_with_hints(a, &[])
 }

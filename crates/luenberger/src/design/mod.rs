@@ -1,6 +1,17 @@
-//! Design results as plain data: what a pole placement, an observer design or a state-feedback
-//! design returns. The algorithms live in `pole_placement/`, `observer.rs` and friends; the
-//! runtime crate consumes these through one checked conversion.
+//! Stage 4, design: pole placement (robust, Schur, Ackermann), observer gains by duality
+//! (predictor and current forms), state feedback and reduced-order observers, and the design
+//! results as plain data. The runtime crate consumes these results through one checked
+//! conversion ([`crate::deploy`]).
+
+pub(crate) mod observer;
+pub(crate) mod pole_placement;
+pub(crate) mod reduced_order;
+pub(crate) mod state_feedback;
+
+pub use self::observer::*;
+pub use self::pole_placement::*;
+pub use self::reduced_order::*;
+pub use self::state_feedback::*;
 
 use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
 use nalgebra::{Complex, DMatrix};

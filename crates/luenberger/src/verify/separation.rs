@@ -28,8 +28,8 @@
 use crate::design::{ObserverDesign, ObserverForm, StateFeedbackDesign};
 use crate::error::{Error, Result};
 use crate::linalg;
+use crate::model::TimeDomain;
 use crate::observer::{domain_of, error_dynamics};
-use crate::pole_placement::TimeDomain;
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 
@@ -107,7 +107,7 @@ pub fn augmented_matrix(controller: &StateFeedbackDesign, observer: &ObserverDes
 ///
 /// # Examples
 /// ```
-/// use luenberger::{closed_loop::separation, observer::observer_gain, state_feedback::state_feedback};
+/// use luenberger::{observer_gain, separation, state_feedback};
 /// use luenberger::{Complex, ContinuousStateSpace, Model, ObserverForm, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// let sys = Model::Continuous(ContinuousStateSpace::new(
