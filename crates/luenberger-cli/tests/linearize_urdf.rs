@@ -104,13 +104,19 @@ fn design_goes_from_the_urdf_to_observer_gains_in_one_command() {
     // The error dynamics Ad − L C have the requested poles z = exp(s Ts), s = −50 … −115 rad/s.
     let model = obs.model.clone();
     let err_dyn = model.a() - &obs.gain * model.c();
-    let mut got: Vec<f64> =
-        luenberger::analysis::eigenvalues(&err_dyn).unwrap().iter().map(|z| z.re).collect();
-    got.sort_by(f64::total_cmp);
-    let mut want: Vec<f64> = (0..14).map(|k| (-(50.0 + 5.0 * k as f64) * 1e-3).exp()).collect();
-    want.sort_by(f64::total_cmp);
-    for (g, w) in got.iter().zip(&want) {
-        assert!((g - w).abs() < 1e-9, "{got:?} vs {want:?}");
+    let got = luenberger::analysis::eigenvalues(&err_dyn).unwrap();
+    let want: Vec<f64> = (0..14).map(|k| (-(50.0 + 5.0 * k as f64) * 1e-3).exp()).collect();
+    // Matched as complex numbers: each requested pole takes its own nearest eigenvalue.
+    assert_eq!(got.len(), want.len());
+    let mut used = vec![false; got.len()];
+    for &w in &want {
+        let w = luenberger::Complex::new(w, 0.0);
+        let best = (0..got.len())
+            .filter(|&i| !used[i])
+            .min_by(|&i, &j| (got[i] - w).norm().total_cmp(&(got[j] - w).norm()))
+            .unwrap();
+        assert!((got[best] - w).norm() < 1e-9, "pole {w} missed: nearest {}; all {got:?}", got[best]);
+        used[best] = true;
     }
     assert!(obs.report.max_relative_pole_error < 1e-10);
 }

@@ -63,7 +63,24 @@ fn moving_link_without_inertial() {
 
 #[test]
 fn fixed_link_without_inertial_is_a_frame() {
-    assert!(load(&arm("", "fixed", "")).is_ok());
+    // A link without <inertial> behind a fixed joint is a massless frame: the arm keeps one
+    // coordinate, and its mass matrix is that of the arm without the link.
+    let with_frame = load(&arm("", "fixed", "")).unwrap();
+    assert_eq!(with_frame.coordinate_names(), vec!["j1"]);
+    let without = load(&format!(
+        r#"<robot name="arm">
+  <link name="base"/>
+  <link name="l1">{INERTIAL}</link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#
+    ))
+    .unwrap();
+    let q = dvector![0.7];
+    let m_frame = crba(&with_frame, &mut Workspace::new(&with_frame), &q).unwrap();
+    let m_none = crba(&without, &mut Workspace::new(&without), &q).unwrap();
+    assert!(m_none[(0, 0)] > 0.0);
+    assert!((&m_frame - &m_none).norm() <= 1e-15 * m_none.norm(), "{m_frame} vs {m_none}");
 }
 
 #[test]

@@ -14,7 +14,7 @@
 //! | stage | module | what |
 //! |---|---|---|
 //! | 1 | [`model`] | continuous and discrete state-space types, operating point, time domain |
-//! | 2 | [`discretize`] | matrix exponential; ZOH, FOH, Tustin, Euler |
+//! | 2 | [`discretize`](mod@discretize) | matrix exponential; ZOH, FOH, Tustin, Euler |
 //! | 3 | [`analysis`] | Kalman matrices, PBH per mode, staircase, Gramians |
 //! | 4 | [`design`] | pole placement, observer and state-feedback gains, reduced-order observers |
 //! | 5 | [`verify`] | separation check and simulation |

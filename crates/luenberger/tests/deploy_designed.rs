@@ -2,10 +2,11 @@
 //! lesson experiment on the deployed observer in both forms, and the closed loop of the deployed
 //! observer-based controller, whose plant + observer poles are the union of the designed ones.
 
+mod common;
+
 use luenberger::verify::simulate_observer;
 use luenberger::{
-    analysis, deploy, observer_gain, state_feedback, Complex, DiscreteStateSpace, Model, ObserverForm,
-    PlaceOptions,
+    deploy, observer_gain, state_feedback, Complex, DiscreteStateSpace, Model, ObserverForm, PlaceOptions,
 };
 use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
@@ -95,11 +96,8 @@ fn deployed_controller_closed_loop_has_the_designed_poles() {
             loop_map[(4 + i, col)] = xhat[i];
         }
     }
-    let mut eig: Vec<f64> = analysis::eigenvalues(&loop_map).unwrap().iter().map(|z| z.re).collect();
-    eig.sort_by(f64::total_cmp);
-    let expected = [0.3, 0.35, 0.4, 0.45, 0.9, 0.91, 0.92, 0.93];
-    for (e, x) in eig.iter().zip(expected) {
-        // Separation: the union of the two designs' poles (clustered poles: loose match).
-        assert!((e - x).abs() < 1e-6, "{eig:?}");
-    }
+    // Separation: the loop's eigenvalues are the union of the two designs' poles, matched as complex
+    // numbers (clustered poles 0.90–0.93: their eigenvalues are sensitive, so a loose match).
+    let expected = common::reals(&[0.3, 0.35, 0.4, 0.45, 0.9, 0.91, 0.92, 0.93]);
+    common::assert_poles(&loop_map, &expected, 0.0, 1e-6);
 }

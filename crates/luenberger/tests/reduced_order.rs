@@ -1,9 +1,11 @@
 //! Reduced-order observer design (C = [I 0]) on the lesson's 2-DOF model: placed poles, the
 //! deployed runtime against the design crate's (textbook-form) simulation, and rejected inputs.
 
+mod common;
+
 use luenberger::design::{reduced_order_observer, ReducedObserverDesign};
 use luenberger::verify::simulate_reduced_observer;
-use luenberger::{analysis, deploy, Complex, DiscreteStateSpace, Error, Model, OperatingPoint, PlaceOptions};
+use luenberger::{deploy, Complex, DiscreteStateSpace, Error, Model, OperatingPoint, PlaceOptions};
 use nalgebra::{dmatrix, DMatrix, DVector};
 use serde_json::Value;
 
@@ -50,9 +52,7 @@ fn places_the_poles_of_a22_minus_g_a12() {
     assert!(d.report.max_relative_pole_error < 1e-10, "{:?}", d.report);
     assert!(d.report.warnings.is_empty(), "{:?}", d.report.warnings);
     let f = d.gopinath_form().unwrap().f;
-    let mut eig: Vec<f64> = analysis::eigenvalues(&f).unwrap().iter().map(|z| z.re).collect();
-    eig.sort_by(f64::total_cmp);
-    assert!((eig[0] - 0.3).abs() < 1e-10 && (eig[1] - 0.35).abs() < 1e-10, "{eig:?}");
+    common::assert_poles(&f, &common::reals(&[0.3, 0.35]), 0.0, 1e-10);
 }
 
 #[test]

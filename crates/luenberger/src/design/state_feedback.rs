@@ -29,7 +29,7 @@ use nalgebra::Complex;
 /// ```
 ///
 /// # References
-/// See [`crate::pole_placement`].
+/// See [`crate::place`].
 pub fn state_feedback(
     model: &Model,
     poles: &[Complex<f64>],

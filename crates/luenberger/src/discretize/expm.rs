@@ -95,7 +95,7 @@ const B13: [f64; 14] = [
 ///
 /// # When to use
 /// Any dense `e^{A t}`; ZOH discretization calls it on the block matrix `[[A, B], [0, 0]]·Ts`
-/// (see [`crate::discretize`]). Accuracy is that of scipy's `expm` and MATLAB's `expm`
+/// (see [`crate::discretize()`]). Accuracy is that of scipy's `expm` and MATLAB's `expm`
 /// (relative error a small multiple of `cond(exp, A)·eps`).
 ///
 /// # Errors
