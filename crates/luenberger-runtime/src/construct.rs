@@ -8,6 +8,7 @@
 use crate::controller::{InputLimits, ObserverController};
 
 use crate::error::RuntimeError;
+use crate::fault::Health;
 use crate::observer::{Form, LinearModel, Observer, OperatingPoint};
 use crate::reduced::ReducedObserver;
 
@@ -165,6 +166,15 @@ macro_rules! constructors {
                     gain: $helpers::columns(gain),
                     f,
                     g,
+                    c: $helpers::columns(c),
+                    d: $helpers::columns(d),
+                    reinit: [[0.0; NX]; NY],
+                    has_reinit: false,
+                    y_lo: [0.0; NY],
+                    y_hi: [0.0; NY],
+                    has_range: false,
+                    gate: 0.0,
+                    health: Health::new(),
                     x0: op.x,
                     u0: op.u,
                     y0: op.y,
@@ -175,6 +185,32 @@ macro_rules! constructors {
                     pending: false,
                     posterior: false,
                 })
+            }
+        }
+
+        impl<const NX: usize, const NU: usize, const NY: usize> Observer<$t, NX, NU, NY> {
+            /// The observer with the re-initialisation matrix `R` (NX x NY, row-major) used by
+            /// [`reinitialize`](Observer::reinitialize): `x̂ − x0 = R (y − y0)`. The design crate
+            /// passes `R = C⁺`; for `C = [I 0]` that is `[I; 0]` (positions set, velocities zero).
+            ///
+            /// # Errors
+            /// [`RuntimeError::NonFinite`] for a NaN or infinite entry.
+            ///
+            /// # Examples
+            /// ```
+            /// use luenberger_runtime::*;
+            /// let model = LinearModel { a: [[1.0, 0.1], [0.0, 1.0]], b: [[0.0], [0.1]], c: [[1.0, 0.0]], d: [[0.0]] };
+            /// let obs = Observer::<f64, 2, 1, 1>::try_new(Form::Predictor, &model, &[[0.5], [2.0]], &OperatingPoint::origin())?;
+            /// let mut obs = obs.with_reinit(&[[1.0], [0.0]])?;
+            /// assert_eq!(obs.reinitialize(&[0.25]), StepStatus::Accepted);
+            /// assert_eq!(obs.estimate(), [0.25, 0.0]);
+            /// # Ok::<(), RuntimeError>(())
+            /// ```
+            pub const fn with_reinit(mut self, r: &[[$t; NY]; NX]) -> Result<Self, RuntimeError> {
+                check_matrix!($helpers, r, "re-initialisation matrix R");
+                self.reinit = $helpers::columns(r);
+                self.has_reinit = true;
+                Ok(self)
             }
         }
 

@@ -1,8 +1,9 @@
 //! Observer-based state feedback `u = u0 − K (x̂ − x0)` with optional per-input saturation.
 
-use crate::kernels::{add, mv_sub};
-use crate::observer::{cast_cols, cast_vec, Observer};
+use crate::fault::{Health, StepStatus};
+use crate::observer::{cast_cols, cast_vec, scratch, Observer};
 use crate::scalar::Scalar;
+use crate::step::{self, Scratch};
 
 /// Per-input saturation bounds in raw units. An absent bound is `−∞` / `+∞`.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,13 +21,17 @@ impl<T: Scalar, const NU: usize> InputLimits<T, NU> {
     }
 }
 
-/// The command of one control step and which inputs the saturation clipped.
+/// The command of one control step, which inputs the saturation clipped, and what the step did
+/// with its measurement.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlOutput<T, const NU: usize> {
     /// The raw command to apply (after saturation).
     pub u: [T; NU],
     /// `saturated[i]` is true when input i was clipped to a bound.
     pub saturated: [bool; NU],
+    /// The step's status (see the crate's fault policy); [`StepStatus::Accepted`] from
+    /// [`ObserverController::control`], which takes no measurement.
+    pub status: StepStatus,
 }
 
 impl<T, const NU: usize> ControlOutput<T, NU> {
@@ -55,33 +60,49 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> ObserverContr
     /// observer.
     #[inline]
     pub fn control(&self) -> ControlOutput<T, NU> {
-        let mut ud = [T::ZERO; NU];
-        mv_sub(&mut ud, &self.k, &self.observer.xhat);
-        let mut u = add(&self.observer.u0, &ud);
+        let mut u = [T::ZERO; NU];
         let mut saturated = [false; NU];
-        for i in 0..NU {
-            if u[i] > self.upper[i] {
-                u[i] = self.upper[i];
-                saturated[i] = true;
-            } else if u[i] < self.lower[i] {
-                u[i] = self.lower[i];
-                saturated[i] = true;
-            }
-        }
-        ControlOutput { u, saturated }
+        step::control(
+            self.k.as_flattened(),
+            &self.lower,
+            &self.upper,
+            &self.observer.u0,
+            &self.observer.xhat,
+            &mut u,
+            &mut saturated,
+        );
+        ControlOutput { u, saturated, status: StepStatus::Accepted }
     }
 
     /// One control period: takes the raw measurement, returns the command to apply now.
     ///
     /// `correct(y)`, then `u` from the estimate, then `predict(u)`. In the current form the
     /// command uses the filtered estimate `x̂[k|k]`; in the predictor form it uses `x̂[k|k−1]`
-    /// and the update equals `update(y, u)`.
+    /// and the update equals `update(y, u)`. The status is that of the predict part when it
+    /// reports a fault, else that of the correct part.
     #[inline]
     pub fn step(&mut self, y: &[T; NY]) -> ControlOutput<T, NU> {
-        self.observer.correct(y);
-        let out = self.control();
-        self.observer.predict(&out.u);
+        scratch!(w, T, NX, NU, NY);
+        let (m, mut s) = self.observer.views();
+        let first = step::correct(&m, &mut s, &mut w, y);
+        let mut out = ControlOutput { u: [T::ZERO; NU], saturated: [false; NU], status: first };
+        step::control(
+            self.k.as_flattened(),
+            &self.lower,
+            &self.upper,
+            m.u0,
+            s.xhat,
+            &mut out.u,
+            &mut out.saturated,
+        );
+        let second = step::predict(&m, &mut s, &mut w, &out.u);
+        out.status = step::combine(first, second);
         out
+    }
+
+    /// The observer's fault counters.
+    pub fn health(&self) -> Health {
+        self.observer.health
     }
 
     /// The observer inside.

@@ -1,4 +1,5 @@
-//! The runtime's error type: construction-time only. The step functions cannot fail.
+//! The runtime's error type: construction and configuration only. The step functions do not fail;
+//! they report faults as a [`StepStatus`](crate::StepStatus).
 
 use core::fmt;
 
@@ -29,10 +30,33 @@ pub enum RuntimeError {
         /// Columns found.
         actual_cols: usize,
     },
+    /// Run-time-sized types: a flat (row-major) slice with the wrong number of entries for the
+    /// sizes given.
+    Length {
+        /// Which matrix or vector.
+        what: &'static str,
+        /// Entries expected (rows x columns).
+        expected: usize,
+        /// Entries found.
+        actual: usize,
+    },
     /// A saturation bound pair that is NaN or has `lower > upper`.
     InvalidLimits {
         /// The input index.
         input: usize,
+    },
+    /// A measurement range bound pair that is NaN or has `lower > upper`.
+    InvalidRange {
+        /// The output index.
+        output: usize,
+    },
+    /// An innovation gate that is negative or NaN (`0` means no gate).
+    InvalidGate,
+    /// Run-time-sized types: the storage for the given sizes could not be allocated (or its size
+    /// overflows `usize`).
+    Allocation {
+        /// Number of scalar entries requested.
+        entries: usize,
     },
 }
 
@@ -48,8 +72,18 @@ impl fmt::Display for RuntimeError {
                     "{what} has shape {actual_rows}x{actual_cols}, expected {expected_rows}x{expected_cols}"
                 )
             }
+            RuntimeError::Length { what, expected, actual } => {
+                write!(f, "{what} has {actual} entries, expected {expected}")
+            }
             RuntimeError::InvalidLimits { input } => {
                 write!(f, "saturation limits of input {input} are NaN or have lower > upper")
+            }
+            RuntimeError::InvalidRange { output } => {
+                write!(f, "measurement range of output {output} is NaN or has lower > upper")
+            }
+            RuntimeError::InvalidGate => f.write_str("the innovation gate must be 0 (none) or positive"),
+            RuntimeError::Allocation { entries } => {
+                write!(f, "could not allocate storage for {entries} entries")
             }
         }
     }

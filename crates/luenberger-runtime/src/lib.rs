@@ -35,16 +35,28 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
 mod construct;
 mod controller;
+#[cfg(feature = "alloc")]
+mod dynamic;
 mod error;
+mod fault;
 mod kernels;
 mod observer;
 mod reduced;
 mod scalar;
+mod step;
 
 pub use controller::{ControlOutput, InputLimits, ObserverController};
+#[cfg(feature = "alloc")]
+pub use dynamic::{
+    DynControlOutput, DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint,
+};
 pub use error::RuntimeError;
+pub use fault::{Fault, Health, StepStatus};
 pub use observer::{Form, LinearModel, Observer, OperatingPoint};
 pub use reduced::ReducedObserver;
 pub use scalar::Scalar;

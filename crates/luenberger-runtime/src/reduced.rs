@@ -1,6 +1,6 @@
 //! Reduced-order observer for the robot case `C = [I 0]` (positions measured, `D = 0`).
 
-use crate::kernels::{mv_add, sub};
+use crate::kernels::{mv_add, sub_into};
 use crate::observer::{cast_cols, cast_vec};
 use crate::scalar::Scalar;
 
@@ -47,20 +47,21 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize, const NZ: usi
     /// Takes the raw measurement `y[k]` (the measured states) and forms `x̂2[k] = z + G ỹ`.
     #[inline]
     pub fn correct(&mut self, y: &[T; NY]) {
-        self.y_last = sub(y, &self.y0);
+        sub_into(&mut self.y_last, y, &self.y0);
         let mut x2 = self.z;
-        mv_add(&mut x2, &self.g, &self.y_last);
+        mv_add(&mut x2, self.g.as_flattened(), &self.y_last);
         self.x2hat = x2;
     }
 
     /// Advances `z` with the raw input `u[k]` and the latest measurement.
     #[inline]
     pub fn predict(&mut self, u: &[T; NU]) {
-        let ud = sub(u, &self.u0);
+        let mut ud = [T::ZERO; NU];
+        sub_into(&mut ud, u, &self.u0);
         let mut acc = self.c;
-        mv_add(&mut acc, &self.f, &self.z);
-        mv_add(&mut acc, &self.h, &self.y_last);
-        mv_add(&mut acc, &self.j, &ud);
+        mv_add(&mut acc, self.f.as_flattened(), &self.z);
+        mv_add(&mut acc, self.h.as_flattened(), &self.y_last);
+        mv_add(&mut acc, self.j.as_flattened(), &ud);
         self.z = acc;
     }
 

@@ -36,6 +36,8 @@ pub trait Scalar:
     fn to_f64(self) -> f64;
     /// Neither NaN nor infinite.
     fn finite(self) -> bool;
+    /// Magnitude (NaN stays NaN).
+    fn abs(self) -> Self;
 }
 
 macro_rules! impl_scalar {
@@ -55,6 +57,10 @@ macro_rules! impl_scalar {
             #[inline(always)]
             fn finite(self) -> bool {
                 self.is_finite()
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
             }
         }
     };

@@ -125,3 +125,62 @@ fn op_f32(op: &OperatingPoint<f64, 4, 2, 2>) -> OperatingPoint<f32, 4, 2, 2> {
         drift: op.drift.map(|v| v as f32),
     }
 }
+
+/// The run-time-sized types allocate in `try_new` only: zero allocations across 10^6 steps of
+/// each (both forms, the controller, the split step, a rejected measurement and a shape fault).
+#[cfg(feature = "alloc")]
+#[test]
+fn no_allocation_in_one_million_run_time_sized_steps() {
+    use luenberger_runtime::{
+        DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint,
+    };
+    let (model, l) = two_dof();
+    let flat = |m: &[[f64; 4]]| m.iter().flatten().copied().collect::<Vec<_>>();
+    let (a, c) = (flat(&model.a), flat(&model.c));
+    let b: Vec<f64> = model.b.iter().flatten().copied().collect();
+    let d: Vec<f64> = model.d.iter().flatten().copied().collect();
+    let lf: Vec<f64> = l.iter().flatten().copied().collect();
+    let dm = DynModel { nx: 4, nu: 2, ny: 2, a: &a, b: &b, c: &c, d: &d };
+    let op =
+        DynOperatingPoint { x: &[0.3, -0.1, 0.0, 0.0], u: &[1.0, 2.0], y: &[0.3, -0.1], drift: &[0.0; 4] };
+    let mut pred = DynObserver::try_new(Form::Predictor, &dm, &lf, Some(&op)).unwrap();
+    pred.set_innovation_gate(10.0).unwrap();
+    pred.set_measurement_range(&[-5.0, -5.0], &[5.0, 5.0]).unwrap();
+    let pred = pred.with_reinit(&[1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+    let mut pred = pred;
+    let mut cur = DynObserver::try_new(Form::Current, &dm, &lf, Some(&op)).unwrap().cast::<f32>();
+    let k = [10.0, 0.0, 1.0, 0.0, 0.0, 10.0, 0.0, 1.0];
+    let limits = DynInputLimits { lower: &[-1.0, -1.0], upper: &[3.0, 3.0] };
+    let mut ctl = DynObserverController::try_new(pred.clone(), &k, Some(&limits)).unwrap();
+
+    let before = allocations();
+    let mut y = [0.3, -0.1];
+    let mut acc = 0.0;
+    for step in 0..STEPS {
+        y[0] = 0.3 + 1e-6 * (step % 100) as f64;
+        let u = [1.0, 2.0];
+        match step % 50 {
+            0 => acc += f64::from(u8::from(pred.update(&[f64::NAN, 0.0], &u).is_accepted())),
+            1 => acc += f64::from(u8::from(pred.update(&y[..1], &u).is_accepted())),
+            2 => {
+                pred.correct(&y);
+                pred.predict(&u);
+            }
+            3 => {
+                pred.reinitialize(&y);
+            }
+            _ => {
+                pred.update(&y, &u);
+            }
+        }
+        acc += pred.estimate()[2];
+        cur.update(&[y[0] as f32, y[1] as f32], &[1.0, 2.0]);
+        acc += f64::from(cur.estimate()[0]);
+        let out = ctl.step(&y);
+        acc += out.u[0];
+    }
+    let after = allocations();
+    std::hint::black_box(acc);
+    assert_eq!(after - before, 0, "allocations during {STEPS} run-time-sized steps");
+    assert!(pred.health().rejected > 0 && pred.health().accepted > 0);
+}
