@@ -1,8 +1,12 @@
 """Times luenberger's Python API against scipy and python-control in the same process.
 
-    OPENBLAS_NUM_THREADS=1 python tools/bench_python.py
+    OPENBLAS_NUM_THREADS=1 python tools/bench_python.py            # everything
+    OPENBLAS_NUM_THREADS=1 python tools/bench_python.py --overhead # only the binding overhead
 
-Prints, per problem size, the wall time of each call (the minimum over 7 timeit rounds of the mean
+The binding overhead section times `luenberger.place` at n = 4 and `linearize_urdf` on long
+chains against the same Rust work timed inside the extension (`_core._bench_place_rust`,
+`_core._bench_linearize_rust`: a loop in Rust over already converted inputs), in the same process,
+and prints the difference per call. Prints, per problem size, the wall time of each call (the minimum over 7 timeit rounds of the mean
 per call: what reproduces on a shared, loaded machine), the
 ratio to ours, and the placement quality (largest relative pole error and kappa_2(X) of the
 closed-loop eigenvectors) so speed is never bought with accuracy. Needs numpy, scipy, control
@@ -10,7 +14,9 @@ and an installed luenberger (pip install ./crates/luenberger-py).
 """
 
 import os
+import pathlib
 import sys
+import tempfile
 import timeit
 
 if os.environ.get("OPENBLAS_NUM_THREADS") != "1":
@@ -45,7 +51,56 @@ def quality(A, B, K, poles):
     return err, np.linalg.cond(X)
 
 
+def chain_urdf(links: int) -> str:
+    """A serial chain of `links` revolute joints (axes alternating z, y), 0.1 m apart, 1 kg links."""
+    parts = ['<robot name="chain">', '<link name="base"/>']
+    parent = "base"
+    for i in range(1, links + 1):
+        axis = "0 0 1" if i % 2 else "0 1 0"
+        parts.append(f'<link name="l{i}"><inertial><origin xyz="0 0 0.05"/><mass value="1"/>'
+                     f'<inertia ixx="0.01" iyy="0.01" izz="0.005" ixy="0" ixz="0" iyz="0"/></inertial></link>')
+        parts.append(f'<joint name="j{i}" type="revolute"><parent link="{parent}"/><child link="l{i}"/>'
+                     f'<origin xyz="0 0 0.1"/><axis xyz="{axis}"/>'
+                     f'<limit lower="-3" upper="3" effort="100" velocity="10"/><dynamics damping="0.1"/></joint>')
+        parent = f"l{i}"
+    parts.append("</robot>")
+    return "\n".join(parts)
+
+
+def overhead():
+    """Per-call cost of the binding over the Rust work it wraps, measured in the same process."""
+    from luenberger import _core
+
+    print("\nbinding overhead: Python call minus the same Rust call timed inside the extension")
+    A, B, p = case(4, 2, 11)
+    reps = 20000
+    t_py = best_time(lambda: luenberger.place(A, B, p), budget=1.0)
+    t_rust = min(_core._bench_place_rust(A, B, p, reps) for _ in range(7))
+    print(f"place n=4 m=2 (ndarray inputs): python {t_py*1e6:.2f} us, rust {t_rust*1e6:.2f} us, "
+          f"overhead {(t_py - t_rust)*1e6:.2f} us")
+    Al, Bl, pl = A.tolist(), B.tolist(), p.tolist()
+    t_list = best_time(lambda: luenberger.place(Al, Bl, pl), budget=1.0)
+    print(f"place n=4 m=2 (nested lists):   python {t_list*1e6:.2f} us, overhead {(t_list - t_rust)*1e6:.2f} us")
+    with tempfile.TemporaryDirectory() as tmp:
+        for links in (100, 1000):
+            path = pathlib.Path(tmp) / f"chain{links}.urdf"
+            path.write_text(chain_urdf(links))
+            q0 = [0.1] * links
+            budget = 1.0 if links <= 100 else 3.0
+            t_py = best_time(lambda: luenberger.linearize_urdf(path, q0), budget=budget)
+            rounds = max(1, int(budget / 7 / max(_core._bench_linearize_rust(path, q0, 1), 1e-7)))
+            t_rust = min(_core._bench_linearize_rust(path, q0, rounds) for _ in range(7))
+            print(f"linearize_urdf chain of {links} links (n = {2 * links}): python {t_py*1e3:.3f} ms, "
+                  f"rust {t_rust*1e3:.3f} ms, overhead {(t_py - t_rust)*1e3:.3f} ms "
+                  f"({(t_py - t_rust) / t_rust * 100:.1f} %)")
+
+
 def main():
+    if "--overhead" in sys.argv:
+        print(f"numpy {np.__version__}, luenberger {luenberger.__version__}, "
+              f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
+        overhead()
+        return
     print(f"numpy {np.__version__}, scipy {scipy.__version__}, control {control.__version__}, "
           f"luenberger {luenberger.__version__}, OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
     print("\nplace (state feedback, n states, m inputs); times are minima over rounds of the mean per call")
@@ -73,12 +128,13 @@ def main():
         B = rng.standard_normal((n, max(1, n // 2)))
         C = np.eye(n)
         D = np.zeros((n, B.shape[1]))
-        t_ours = best_time(lambda: luenberger.c2d(A, B, C, D, ts=0.01))
+        t_ours = best_time(lambda: luenberger.c2d(A, B, C, D, dt=0.01))
         t_sp = best_time(lambda: signal.cont2discrete((A, B, C, D), 0.01, method="zoh"))
-        ours = luenberger.c2d(A, B, C, D, ts=0.01)
+        ours = luenberger.c2d(A, B, C, D, dt=0.01)
         theirs = signal.cont2discrete((A, B, C, D), 0.01, method="zoh")
         diff = max(np.max(np.abs(o - t)) for o, t in zip(ours[:2], theirs[:2]))
         print(f"{n:>3} | {t_ours*1e6:>8.1f}us {t_sp*1e6:>11.1f}us {t_sp/t_ours:>6.1f}x | {diff:>10.1e}")
+    overhead()
 
 
 if __name__ == "__main__":

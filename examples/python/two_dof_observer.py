@@ -17,12 +17,13 @@ Bc = np.array([[0, 0], [0, 0], [b, 0], [0, b]], dtype=float)
 C = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])
 
 print(luenberger.observability(Ac, C))
-Ad, Bd, _, _ = luenberger.c2d(Ac, Bc, C, ts=ts, method="zoh")
-design = luenberger.observer_gain(Ad, C, [0.3, 0.35, 0.4, 0.45], dt=ts)
+plant = luenberger.c2d(Ac, Bc, C, dt=ts, method="zoh")  # a StateSpace that carries dt
+Ad, Bd, _, _ = plant
+design = luenberger.observer_gain(plant, [0.3, 0.35, 0.4, 0.45])  # discrete: dt comes from the model
 print("L =\n", design.gain)
 print("achieved poles of Ad - L C:", design.achieved_poles.real)
 print(f"max relative pole error {design.max_relative_pole_error:.2e}, kappa(X) {design.eigenvector_condition:.4f}, "
-      f"method {design.method}, warnings {design.warnings}")
+      f"method {design.method}, status {design.status}, warnings {design.warnings}")
 
 obs = luenberger.Observer(Ad, Bd, C, design.gain)
 x = np.array([0.1, -0.2, 0.0, 0.0])

@@ -34,19 +34,43 @@ def test_error_type_is_a_value_error():
         (lambda: luenberger.place(A4, B4, [[-1, -2], [-3, -4]]), "1-D"),
         (lambda: luenberger.observer_gain(A4, np.eye(4)[:1], [-1, -2, -3, -4], form="sideways"), "sideways"),
         (lambda: luenberger.observer_gain(A4, np.eye(4)[:1], [-1, -2, -3, -4], form="current"), "discrete"),
-        (lambda: luenberger.c2d(A4, B4, ts=0.0), "sample time"),
-        (lambda: luenberger.c2d(A4, B4, ts=-1.0), "sample time"),
-        (lambda: luenberger.c2d(A4, B4, ts=float("nan")), "sample time"),
-        (lambda: luenberger.c2d(A4, B4, ts=0.1, method="magic"), "magic"),
-        (lambda: luenberger.c2d(A4, B4, ts=0.1, method="zoh", prewarp=3.0), "prewarp"),
-        (lambda: luenberger.c2d(A4, B4), "sample time"),
-        (lambda: luenberger.c2d([], [], ts=0.1), "empty"),
+        (lambda: luenberger.c2d(A4, B4, dt=0.0), "sample time"),
+        (lambda: luenberger.c2d(A4, B4, dt=-1.0), "sample time"),
+        (lambda: luenberger.c2d(A4, B4, dt=float("nan")), "sample time"),
+        (lambda: luenberger.c2d(A4, B4, dt=0.1, method="magic"), "magic"),
+        (lambda: luenberger.c2d(A4, B4, dt=0.1, method="zoh", prewarp=3.0), "prewarp"),
+        (lambda: luenberger.c2d(A4, B4), "c2d needs the sample time: pass dt=<seconds>"),
+        (lambda: luenberger.c2d([], [], dt=0.1), "empty"),
         (lambda: luenberger.obsv([[1, 2]], [1]), "square"),
         (lambda: luenberger.obsv([[1, 2], [2, 3]], [[1], [2]]), "matrix C"),
         (lambda: luenberger.ctrb([[1, 2], [2, 3]], [[1, 2, 3]]), "matrix B"),
         (lambda: luenberger.ctrb([[1, 2], [3, 4]], [["a"], ["b"]]), "numbers"),
         (lambda: luenberger.ctrb([[1, 2], [3]], [1, 1]), "rectangular"),
         (lambda: luenberger.observability([[1, 2], [3, 4]], [1, 0], dt=0), "sample time"),
+        # issue 15 item 11: these escaped as OverflowError, plain ValueError or TypeError
+        (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4], maxiter=10**30), "maxiter"),
+        (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4], rtol="x"), "rtol must be a real number"),
+        (lambda: luenberger.c2d(A4, B4, dt="abc"), "dt (the sample time in seconds) must be a real number"),
+        (lambda: luenberger.c2d(A4, B4, dt=1j), "must be a real number"),
+        (lambda: luenberger.observer_gain(A4, np.eye(4)[:1], [0.1, 0.2, 0.3, 0.4], dt=1j), "must be a real number"),
+        (lambda: luenberger.linearize_urdf(None, [0.0]), "path must be a str or os.PathLike"),
+        (lambda: luenberger.linearize_urdf("x.urdf", [0.0], gravity=[0, 0]), "gravity must have 3 entries"),
+        (lambda: luenberger.linearize_urdf("x.urdf", [0.0], lock=[("a",)]), "pairs"),
+        (lambda: luenberger.linearize_urdf("x.urdf", [0.0], lock={"a": "x"}), "lock position"),
+        (lambda: luenberger.linearize_urdf("x.urdf", [0.0], lock="a"), "lock must be a dict"),
+        (lambda: luenberger.linearize_urdf("x.urdf", [0.0], lock=[(1, 0.0)]), "joint name must be a string"),
+        (lambda: luenberger.linearize_urdf("x.urdf", [0.0], joints="elbow"), "write ['elbow']"),
+        (lambda: luenberger.linearize_urdf("x.urdf", [0.0], measured=[1]), "must hold strings"),
+        (lambda: luenberger.linearize_urdf("x.urdf", [0.0], mimic=None), "mimic must be a string"),
+        (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4], maxiter=True), "maxiter must be a positive integer"),
+        (lambda: luenberger.place(A4, B4, [10**400, -2, -3, -4]), "poles must be numbers"),
+        (lambda: luenberger.ctrb([[10**400]], [1]), "numbers"),
+        (lambda: luenberger.observability([[1, 2], [3, 4]], [1, 0], margin="big"), "margin must be a real number"),
+        (lambda: luenberger.faster_poles([-1], None), "factor"),
+        # the old spellings say what to write now
+        (lambda: luenberger.c2d(A4, B4, ts=0.1), "takes dt=<sample time in seconds> instead of ts="),
+        (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4], dtime=True), "instead of dtime="),
+        (lambda: luenberger.c2d(A4, B4, 0.1, bogus=1), "unexpected keyword argument 'bogus'"),
         (lambda: luenberger.Observer(np.eye(2), [[1], [1]], [[1, 0]], [[1], [2], [3]]), "matrix L"),
         (lambda: luenberger.Observer(np.eye(20), np.ones((20, 1)), np.ones((1, 20)), np.ones((20, 1))),
          "no runtime observer"),
@@ -73,6 +97,6 @@ def test_inputs_are_not_modified():
     B = np.array([0.0, 1.0])
     A0, B0 = A.copy(), B.copy()
     luenberger.place(A, B, [-1, -2])
-    luenberger.c2d(A, B, ts=0.1)
+    luenberger.c2d(A, B, dt=0.1)
     np.testing.assert_array_equal(A, A0)
     np.testing.assert_array_equal(B, B0)

@@ -31,7 +31,7 @@ def test_linearization_matches_pinocchio_aba_derivatives(robot):
 
 def test_default_tau0_is_gravity_compensation():
     lin = luenberger.linearize_urdf(DATA / "robots" / "double_pendulum.urdf", [0.3, -0.2])
-    assert lin.equilibrium and lin.tau0_source == "GravityCompensation"
+    assert lin.equilibrium and lin.tau0_source == "gravity_compensation"
     assert np.all(lin.drift == 0)
     np.testing.assert_array_equal(lin.C, np.hstack([np.eye(2), np.zeros((2, 2))]))
 

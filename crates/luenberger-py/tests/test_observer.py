@@ -20,7 +20,7 @@ def lesson_model():
     Ac = np.array([[0, 0, 1, 0], [0, 0, 0, 1], [0, 0, -d, 0], [0, 0, 0, -d]], dtype=float)
     Bc = np.array([[0, 0], [0, 0], [b, 0], [0, b]], dtype=float)
     C = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])
-    Ad, Bd, _, _ = luenberger.c2d(Ac, Bc, C, ts=ts)
+    Ad, Bd, _, _ = luenberger.c2d(Ac, Bc, C, dt=ts)
     return Ad, Bd, C
 
 

@@ -69,7 +69,7 @@ def test_c2d_matches_cont2discrete(rng, method):
         B = rng.standard_normal((n, 2))
         C = rng.standard_normal((3, n))
         D = rng.standard_normal((3, 2))
-        ours = luenberger.c2d(A, B, C, D, ts=0.05, method=method)
+        ours = luenberger.c2d(A, B, C, D, dt=0.05, method=method)
         theirs = signal.cont2discrete((A, B, C, D), 0.05, method=method)[:4]
         for o, t in zip(ours, theirs):
             np.testing.assert_allclose(o, t, rtol=1e-11, atol=1e-13)
@@ -79,8 +79,8 @@ def test_any_memory_layout_gives_the_same_result(rng):
     # Fortran-ordered, transposed and strided views reach the core without a copy in Python.
     A = rng.standard_normal((8, 8))
     B = rng.standard_normal((6, 4))
-    ref = luenberger.c2d(A[::2, ::2].copy(), B.T[:, ::2].copy(), ts=0.1)
-    got = luenberger.c2d(np.asfortranarray(A)[::2, ::2], B.T[:, ::2], ts=0.1)
+    ref = luenberger.c2d(A[::2, ::2].copy(), B.T[:, ::2].copy(), dt=0.1)
+    got = luenberger.c2d(np.asfortranarray(A)[::2, ::2], B.T[:, ::2], dt=0.1)
     for r, g in zip(ref, got):
         np.testing.assert_array_equal(r, g)
 
@@ -89,7 +89,7 @@ def test_c2d_reference_values_of_scipys_suite():
     # scipy/signal/tests/test_cont2discrete.py, zoh
     A, B = np.eye(2), [[0.5], [0.5]]
     C, D = [[0.75, 1.0], [1.0, 1.0], [1.0, 0.25]], [[0.0], [0.0], [-0.33]]
-    Ad, Bd, Cd, Dd = luenberger.c2d(A, B, C, D, ts=0.5)
+    Ad, Bd, Cd, Dd = luenberger.c2d(A, B, C, D, dt=0.5)
     np.testing.assert_allclose(Ad, 1.648721270700128 * np.eye(2), rtol=1e-14)
     np.testing.assert_allclose(Bd, [[0.324360635350064], [0.324360635350064]], rtol=1e-14)
     np.testing.assert_array_equal(Cd, C)
@@ -101,7 +101,7 @@ def test_observability_report_finds_the_hidden_mode():
     A = np.array([[-1.0, 0, 0], [-2, -2, -2], [-1, 0, -3]])
     B = np.array([[1.0, 0], [0, 2], [0, 1]])
     r = luenberger.observability(A.T, B.T)
-    assert not r.holds and r.weakly_holds
+    assert not r.observable and r.detectable and r.status == "detectable"
     assert len(r.hidden_modes) == 1 and abs(r.hidden_modes[0] + 2) < 1e-10
     lost = [m for m in r.modes if m.verdict == "lost"]
     assert len(lost) == 1 and abs(lost[0].eigenvalue + 2) < 1e-10

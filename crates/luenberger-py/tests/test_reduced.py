@@ -14,7 +14,7 @@ def lesson_2dof(ts=1e-3):
     A = np.block([[np.zeros((2, 2)), np.eye(2)], [np.zeros((2, 2)), -np.diag(d)]])
     B = np.vstack([np.zeros((2, 2)), np.diag(b)])
     C = np.hstack([np.eye(2), np.zeros((2, 2))])
-    Ad, Bd, _, _ = luenberger.c2d(A, B, C, ts=ts)
+    Ad, Bd, _, _ = luenberger.c2d(A, B, C, dt=ts)
     return Ad, Bd, C
 
 

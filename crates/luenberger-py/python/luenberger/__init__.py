@@ -7,31 +7,68 @@ Conventions (the same as the Rust crates and the CLI):
   ``xhat[k+1] = Ad xhat[k] + Bd u[k] + L (y[k] - C xhat[k] - D u[k])``;
   current (filter) form ``xbar = Ad xhat[k-1] + Bd u[k-1]``,
   ``xhat[k] = xbar + M (y[k] - C xbar - D u[k])`` with error dynamics ``(I - M C) Ad``;
-* joint-space state order ``[q; qdot]``.
+* joint-space state order ``[q; qdot]``;
+* one keyword for the sample time everywhere: ``dt=`` in seconds; ``None`` (or absent) means
+  continuous time, as in ``scipy.signal.cont2discrete(system, dt)``.
 
 Arrays may be numpy arrays or nested lists; a 1-D ``B`` is a column and a 1-D ``C`` a row, as in
-python-control. Results are float64 numpy arrays. Every error is a :class:`LuenbergerError`,
-which subclasses ``ValueError`` and carries the Rust message.
+python-control. Results are float64 numpy arrays and typed result classes
+(:class:`PlacementResult`, :class:`ObservabilityReport`, ...) built directly by the Rust core,
+with a ``status`` string and ``warnings`` strings. Every error raised for bad arguments is a
+:class:`LuenbergerError`, which subclasses ``ValueError`` and carries the Rust message.
+
+A discretized model keeps its sample time: :func:`c2d` returns a :class:`StateSpace` that carries
+``dt`` (and unpacks as ``Ad, Bd, Cd, Dd``), and every design and analysis function takes it in
+place of the matrices, so ``dt`` is not repeated::
+
+    sys = luenberger.c2d(A, B, C, dt=1e-3)
+    L = luenberger.observer_gain(sys, [0.3, 0.35, 0.4, 0.45]).gain
+
+Forgetting ``dt`` on raw discrete matrices is caught: without ``dt`` a design is continuous, and
+poles that all lie inside the unit circle while some have ``Re >= 0`` (stable only as discrete
+poles) raise :class:`LuenbergerError` naming ``dt=`` instead of producing a continuous design
+with an "unstable poles" warning. Pass ``dt=None`` explicitly to place such poles in continuous
+time on purpose.
 """
 
 from __future__ import annotations
 
-from typing import Optional, Tuple
-
-import json
 import os
+from importlib import metadata as _metadata
+from typing import Optional
 
 import numpy as np
 
 from . import _core
-from ._core import LuenbergerError
-from ._normalize import matrix, optional_matrix, poles as _poles, vector
-from ._report import PlacementResult, Report
+from ._core import (
+    ControllabilityReport,
+    JointFriction,
+    Linearization,
+    LockedJoint,
+    LuenbergerError,
+    ModeReport,
+    ObservabilityReport,
+    PlacementResult,
+    RankReport,
+    ReducedObserverResult,
+)
+from ._normalize import count as _count
+from ._normalize import matrix, names as _names, optional_matrix, poles as _poles, real as _real
+from ._normalize import string as _string
+from ._normalize import vector
 
 __all__ = [
     "LuenbergerError",
-    "Report",
+    "StateSpace",
     "PlacementResult",
+    "ReducedObserverResult",
+    "ObservabilityReport",
+    "ControllabilityReport",
+    "RankReport",
+    "ModeReport",
+    "Linearization",
+    "JointFriction",
+    "LockedJoint",
     "place",
     "observer_gain",
     "Observer",
@@ -45,56 +82,201 @@ __all__ = [
     "faster_poles",
 ]
 
-__version__ = "0.1.0"
+try:
+    __version__ = _metadata.version("luenberger")
+except _metadata.PackageNotFoundError:  # imported from a source tree that was never installed
+    __version__ = "0+unknown"
+
+
+class _Unset:
+    """The default of ``dt`` on design functions: "not passed" (continuous time, with the forgotten-``dt`` guard)."""
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "<dt not given>"
+
+
+_UNSET = _Unset()
+
+# Keywords of earlier versions, refused with the spelling to use now.
+_RENAMED = {"ts": "dt=<sample time in seconds>", "dtime": "dt=<sample time in seconds> (dtime=True is gone)"}
+
+
+def _no_extra(function: str, extra: dict) -> None:
+    for key in extra:
+        if key in _RENAMED:
+            raise LuenbergerError(f"{function}() takes {_RENAMED[key]} instead of {key}=")
+        raise LuenbergerError(f"{function}() got an unexpected keyword argument {key!r}")
 
 
 def _dt(dt) -> Optional[float]:
-    if dt is None:
+    if dt is None or dt is _UNSET:
         return None
-    try:
-        return float(dt)
-    except (TypeError, ValueError):
-        raise LuenbergerError(f"sample time must be a number, got {dt!r}") from None
+    if isinstance(dt, StateSpace):
+        raise LuenbergerError("dt must be a sample time in seconds (or None), got a StateSpace")
+    return _real(dt, "dt (the sample time in seconds)")
 
 
-def c2d(A, B, C=None, D=None, ts: float = None, method: str = "zoh", prewarp: Optional[float] = None
-        ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Discretize ``dx/dt = A x + B u, y = C x + D u`` at sample time ``ts``.
+class StateSpace:
+    """A linear model ``dx/dt = A x + B u`` (``dt=None``) or ``x[k+1] = A x[k] + B u[k]``
+    (``dt`` the sample time in seconds), with ``y = C x + D u``.
+
+    It unpacks as the 4-tuple ``(A, B, C, D)``, which is what :func:`c2d` returned before it
+    returned a ``StateSpace``, and every design and analysis function accepts it in place of the
+    matrices, taking ``dt`` from it.
 
     Parameters
     ----------
-    A, B, C, D : array_like
-        Continuous model. ``C`` defaults to the identity (full state), ``D`` to zeros.
-    ts : float
-        Sample time in seconds (positive, finite).
+    A, B : array_like
+        A 1-D ``B`` is a column.
+    C, D : array_like, optional
+        ``C`` defaults to the identity (full state), ``D`` to zeros.
+    dt : float, optional
+        Sample time in seconds; ``None`` means continuous time.
+
+    Examples
+    --------
+    >>> import luenberger
+    >>> sys = luenberger.StateSpace([[0, 1], [0, 0]], [0, 1], [1, 0])
+    >>> sys.dt is None, sys.A.shape, sys.B.shape, sys.D.tolist()
+    (True, (2, 2), (2, 1), [[0.0]])
+    >>> A, B, C, D = luenberger.c2d(sys, dt=0.5)
+    >>> B.ravel().tolist()
+    [0.125, 0.5]
+    """
+
+    __slots__ = ("_A", "_B", "_C", "_D", "_dt")
+
+    def __init__(self, A, B, C=None, D=None, dt=None):
+        a = matrix(A, "A")
+        b = matrix(B, "B", vector_as="column")
+        c = np.eye(a.shape[0]) if C is None else matrix(C, "C")
+        d = np.zeros((c.shape[0], b.shape[1])) if D is None else matrix(D, "D")
+        dt = _dt(dt)
+        _core.validate_state_space(a, b, c, d, dt)
+        self._A, self._B, self._C, self._D, self._dt = a, b, c, d, dt
+
+    @property
+    def A(self) -> np.ndarray:
+        """State matrix (n x n)."""
+        return self._A
+
+    @property
+    def B(self) -> np.ndarray:
+        """Input matrix (n x m)."""
+        return self._B
+
+    @property
+    def C(self) -> np.ndarray:
+        """Output matrix (p x n)."""
+        return self._C
+
+    @property
+    def D(self) -> np.ndarray:
+        """Feedthrough matrix (p x m)."""
+        return self._D
+
+    @property
+    def dt(self) -> Optional[float]:
+        """Sample time in seconds; ``None`` for a continuous model."""
+        return self._dt
+
+    def isdtime(self) -> bool:
+        """True for a discrete model (python-control's name)."""
+        return self._dt is not None
+
+    def __iter__(self):
+        return iter((self._A, self._B, self._C, self._D))
+
+    def __len__(self) -> int:
+        return 4
+
+    def __getitem__(self, index):
+        return (self._A, self._B, self._C, self._D)[index]
+
+    def __repr__(self) -> str:
+        n, m = self._B.shape
+        p = self._C.shape[0]
+        domain = "continuous" if self._dt is None else f"dt={self._dt!r}"
+        return f"StateSpace(states={n}, inputs={m}, outputs={p}, {domain})"
+
+
+def _model_dt(sys, dt, function: str):
+    """``dt`` for a design on ``sys``: the model's, unless ``dt`` was passed and disagrees."""
+    if dt is _UNSET or (dt is not None and _dt(dt) == sys.dt) or (dt is None and sys.dt is None):
+        return sys.dt
+    raise LuenbergerError(f"{function}(): the model carries dt={sys.dt!r} and dt={dt!r} was passed as well; "
+                          "drop the dt argument")
+
+
+def _system(x):
+    """``x`` as a StateSpace when it is a model object (StateSpace or Linearization), else None."""
+    if isinstance(x, StateSpace):
+        return x
+    if isinstance(x, Linearization):
+        return StateSpace(x.A, x.B, x.C, x.D)
+    return None
+
+
+def c2d(A, B=None, C=None, D=None, dt=None, method: str = "zoh", prewarp: Optional[float] = None,
+        **removed) -> StateSpace:
+    """Discretize ``dx/dt = A x + B u, y = C x + D u`` with sample time ``dt``.
+
+    Parameters
+    ----------
+    A, B, C, D : array_like, or a continuous StateSpace / Linearization in place of ``A``
+        Continuous model. ``C`` defaults to the identity (full state), ``D`` to zeros. With a
+        model object, ``c2d(sys, dt)`` and ``c2d(sys, dt=dt)`` both work, as scipy's
+        ``cont2discrete(system, dt)``.
+    dt : float
+        Sample time in seconds (positive, finite). Required.
     method : {"zoh", "foh", "tustin" (or "bilinear"), "euler", "backward_euler"}
         ZOH is exact for inputs held over each period (a digital controller driving a plant);
-        it is computed with the block matrix exponential of ``[[A, B], [0, 0]] ts``.
+        it is computed with the block matrix exponential of ``[[A, B], [0, 0]] dt``.
     prewarp : float, optional
         Tustin only: frequency in rad/s at which the frequency response is matched exactly.
 
     Returns
     -------
-    Ad, Bd, Cd, Dd : ndarray
-        As ``scipy.signal.cont2discrete`` returns them (``Cd``, ``Dd`` change only for FOH,
-        Tustin and backward Euler).
+    StateSpace
+        The discrete model; it carries ``dt`` and unpacks as ``Ad, Bd, Cd, Dd`` (as
+        ``scipy.signal.cont2discrete`` returns them without its trailing ``dt``; ``Cd``, ``Dd``
+        change only for FOH, Tustin and backward Euler).
 
     Examples
     --------
     >>> import luenberger
-    >>> Ad, Bd, Cd, Dd = luenberger.c2d([[0, 1], [0, 0]], [0, 1], [1, 0], ts=1.0)
+    >>> Ad, Bd, Cd, Dd = luenberger.c2d([[0, 1], [0, 0]], [0, 1], [1, 0], dt=1.0)
     >>> Ad.tolist(), Bd.ravel().tolist()
     ([[1.0, 1.0], [0.0, 1.0]], [0.5, 1.0])
+    >>> luenberger.c2d([[0, 1], [0, 0]], [0, 1], [1, 0], dt=1.0).dt
+    1.0
     """
-    if ts is None:
-        raise LuenbergerError("c2d needs the sample time ts")
-    a = matrix(A, "A")
-    b = matrix(B, "B", vector_as="column")
-    c = np.eye(a.shape[0]) if C is None else matrix(C, "C")
-    d = optional_matrix(D, "D")
-    if not isinstance(method, str):
-        raise LuenbergerError(f"method must be a string, got {method!r}")
-    return _core.c2d(a, b, c, d, float(ts), method, None if prewarp is None else float(prewarp))
+    _no_extra("c2d", removed)
+    sys = _system(A)
+    if sys is not None:
+        if sys.dt is not None:
+            raise LuenbergerError(f"c2d needs a continuous model; this one is already discrete (dt={sys.dt!r})")
+        if B is not None:
+            if dt is not None or C is not None or D is not None:
+                raise LuenbergerError("c2d(sys, dt): with a model object, pass only dt (and method, prewarp)")
+            dt = B
+        a, b, c, d = sys.A, sys.B, sys.C, sys.D
+    else:
+        a = matrix(A, "A")
+        b = matrix(B, "B", vector_as="column")
+        c = np.eye(a.shape[0]) if C is None else matrix(C, "C")
+        d = optional_matrix(D, "D")
+    if dt is None:
+        raise LuenbergerError("c2d needs the sample time: pass dt=<seconds>")
+    dt = _dt(dt)
+    method = _string(method, "method", "zoh, foh, tustin, euler, backward_euler")
+    out = _core.c2d(a, b, c, d, dt, method, _real(prewarp, "prewarp"))
+    ss = StateSpace.__new__(StateSpace)
+    ss._A, ss._B, ss._C, ss._D = out
+    ss._dt = dt
+    return ss
 
 
 def ctrb(A, B) -> np.ndarray:
@@ -117,64 +299,78 @@ def obsv(A, C) -> np.ndarray:
     return _core.obsv(matrix(A, "A"), matrix(C, "C"))
 
 
-def observability(A, C, dt=None, *, rank_tol=None, pbh_tol=None, staircase_tol=None, margin: float = 0.0
-                  ) -> Report:
+def _analysis_args(rank_tol, pbh_tol, staircase_tol, margin):
+    if margin is None:
+        raise LuenbergerError("margin must be a real number (0 for the plain stability boundary), got None")
+    return (_real(rank_tol, "rank_tol"), _real(pbh_tol, "pbh_tol"), _real(staircase_tol, "staircase_tol"),
+            _real(margin, "margin"))
+
+
+def observability(A, C=None, dt=None, *, rank_tol=None, pbh_tol=None, staircase_tol=None, margin: float = 0.0
+                  ) -> ObservabilityReport:
     """Observability and detectability of ``(A, C)``, with their margins.
 
-    Continuous time unless ``dt`` (the sample time) is given, which decides what a stable hidden
-    mode is (``Re < -margin`` or ``|z| < 1 - margin``).
+    ``A`` may be a :class:`StateSpace` (then ``C`` and ``dt`` come from it). Continuous time
+    unless ``dt`` (the sample time) is given, which decides what a stable hidden mode is
+    (``Re < -margin`` or ``|z| < 1 - margin``).
 
-    Returns a :class:`Report` with ``holds`` (observable), ``weakly_holds`` (detectable),
-    ``matrix_rank`` (rank of ``obsv(A, C)`` with its tolerance and singular values), ``modes``
-    (PBH test per eigenvalue: ``eigenvalue``, ``sigma_min``, ``verdict``), ``hidden_modes``,
-    ``offending_modes``, ``min_mode_sigma`` and ``warnings``. Tolerances default as documented in
-    the Rust crate; the values used are in the report.
+    Returns an :class:`ObservabilityReport`: ``observable``, ``detectable``, ``status``
+    (``"observable"``, ``"detectable"`` or ``"undetectable"``), ``matrix_rank`` (rank of
+    ``obsv(A, C)`` with its tolerance and singular values), ``modes`` (PBH test per eigenvalue:
+    ``eigenvalue``, ``sigma_min``, ``verdict``), ``hidden_modes``, ``offending_modes``,
+    ``min_mode_sigma`` and ``warnings``. Tolerances default as documented in the Rust crate; the
+    values used are in the report.
 
     >>> import luenberger
     >>> r = luenberger.observability([[0, 1], [0, -1]], [1, 0])
-    >>> r.holds, r.weakly_holds, r.matrix_rank.rank
-    (True, True, 2)
+    >>> r.observable, r.detectable, r.status, r.matrix_rank.rank
+    (True, True, 'observable', 2)
     """
-    return Report.from_json(
-        _core.observability_report(matrix(A, "A"), matrix(C, "C"), _dt(dt), rank_tol, pbh_tol, staircase_tol,
-                                   float(margin)))
+    sys = _system(A)
+    if sys is not None:
+        if C is not None:
+            raise LuenbergerError("observability(sys): C comes from the model; do not pass it as well")
+        a, c, dt = sys.A, sys.C, _model_dt(sys, _UNSET if dt is None else dt, "observability")
+    else:
+        a, c, dt = matrix(A, "A"), matrix(C, "C"), _dt(dt)
+    return _core.observability_report(a, c, dt, *_analysis_args(rank_tol, pbh_tol, staircase_tol, margin))
 
 
-def controllability(A, B, dt=None, *, rank_tol=None, pbh_tol=None, staircase_tol=None, margin: float = 0.0
-                    ) -> Report:
+def controllability(A, B=None, dt=None, *, rank_tol=None, pbh_tol=None, staircase_tol=None, margin: float = 0.0
+                    ) -> ControllabilityReport:
     """Controllability and stabilizability of ``(A, B)``: the dual of :func:`observability`.
 
+    Returns a :class:`ControllabilityReport` with ``controllable``, ``stabilizable`` and
+    ``status`` (``"controllable"``, ``"stabilizable"`` or ``"unstabilizable"``).
+
     >>> import luenberger
-    >>> luenberger.controllability([[0, 1], [0, 0]], [0, 1]).holds
-    True
+    >>> r = luenberger.controllability([[0, 1], [0, 0]], [0, 1])
+    >>> r.controllable, r.status
+    (True, 'controllable')
     """
-    return Report.from_json(
-        _core.controllability_report(matrix(A, "A"), matrix(B, "B", vector_as="column"), _dt(dt), rank_tol,
-                                     pbh_tol, staircase_tol, float(margin)))
-
-
-def _maxiter(maxiter) -> Optional[int]:
-    if maxiter is None:
-        return None
-    if isinstance(maxiter, bool) or not isinstance(maxiter, (int, np.integer)) or maxiter < 1:
-        raise LuenbergerError(f"maxiter must be a positive integer, got {maxiter!r}")
-    return int(maxiter)
+    sys = _system(A)
+    if sys is not None:
+        if B is not None:
+            raise LuenbergerError("controllability(sys): B comes from the model; do not pass it as well")
+        a, b, dt = sys.A, sys.B, _model_dt(sys, _UNSET if dt is None else dt, "controllability")
+    else:
+        a, b, dt = matrix(A, "A"), matrix(B, "B", vector_as="column"), _dt(dt)
+    return _core.controllability_report(a, b, dt, *_analysis_args(rank_tol, pbh_tol, staircase_tol, margin))
 
 
 def _method(method) -> str:
-    if not isinstance(method, str):
-        raise LuenbergerError(f"method must be a string, got {method!r}")
-    return method
+    return _string(method, "method", "auto, robust, schur, ackermann")
 
 
-def place(A, B, poles, method: str = "auto", *, maxiter: Optional[int] = None, rtol: Optional[float] = None,
-          alpha: Optional[float] = None, dtime: bool = False) -> PlacementResult:
+def place(A, B, poles=None, method: str = "auto", *, maxiter: Optional[int] = None, rtol: Optional[float] = None,
+          alpha: Optional[float] = None, dt=_UNSET, **removed) -> PlacementResult:
     """State-feedback gain ``K`` such that ``eig(A - B K) = poles`` (``u = -K x``).
 
     Parameters
     ----------
     A, B : array_like
-        The pair; a 1-D ``B`` is a column.
+        The pair; a 1-D ``B`` is a column. ``place(sys, poles)`` takes ``A``, ``B`` and ``dt``
+        from a :class:`StateSpace`.
     poles : array_like of complex
         ``n`` poles; complex poles must come with their conjugates.
     method : {"auto", "robust", "schur", "ackermann"}
@@ -184,42 +380,59 @@ def place(A, B, poles, method: str = "auto", *, maxiter: Optional[int] = None, r
         refuse); ``ackermann`` is single-input only and numerically poor (a test oracle).
     maxiter, rtol : optional
         Iteration bound and relative stopping tolerance of the robust iteration; hitting the bound
-        is reported in ``warnings``, not raised.
-    alpha, dtime : optional
+        is reported in ``status`` (``"iteration_limit"``) and ``warnings``, not raised.
+    alpha : optional
         Partial placement (``method="schur"``, as ``control.place_varga``): eigenvalues of ``A`` with
-        ``Re < alpha`` (or ``|z| < alpha`` when ``dtime``) are kept; ``poles`` replace the others.
+        ``Re < alpha`` (or ``|z| < alpha`` when ``dt`` is given) are kept; ``poles`` replace the others.
+    dt : float, optional
+        Sample time in seconds of a discrete ``A``; absent or ``None`` means continuous time. It
+        decides what "stable" means in the warnings and for ``alpha``. See the module docstring
+        for the forgotten-``dt`` guard.
 
     Returns
     -------
     PlacementResult
-        ``.gain``, ``.achieved_poles``, ``.requested_poles`` and the report fields. MIMO gains are
-        not unique: compare poles, not gains, with other tools.
+        ``.gain`` (``K``), ``.achieved_poles``, ``.requested_poles``, ``.status``, ``.warnings``
+        and the report fields. MIMO gains are not unique: compare poles, not gains, with other
+        tools.
+
+    python-control users: ``K = luenberger.place(A, B, p)`` followed by ``A - B @ K`` works,
+    because a :class:`PlacementResult` converts to its gain wherever numpy wants an array
+    (``numpy.asarray(K)``, ``B @ K``). It is not an ndarray itself: ``K.T`` or ``K[0]`` raise an
+    error saying to use ``.gain``.
 
     Raises
     ------
     LuenbergerError
         Wrong shapes, NaN/inf, pole count != n, unpaired complex poles, an uncontrollable mode not
-        among the poles, multiplicity above rank(B) with ``method="robust"``, unknown method.
+        among the poles, multiplicity above rank(B) with ``method="robust"``, unknown method,
+        discrete-looking poles without ``dt``.
 
     Examples
     --------
     >>> import numpy as np, luenberger
-    >>> r = luenberger.place([[0, 1], [0, 0]], [0, 1], [-1, -2])
-    >>> np.round(r.gain, 12).tolist()
-    [[2.0, 3.0]]
-    >>> sorted(np.round(r.achieved_poles.real, 12).tolist())
+    >>> A, B = np.array([[0.0, 1], [0, 0]]), np.array([[0.0], [1]])
+    >>> r = luenberger.place(A, B, [-1, -2])
+    >>> np.round(r.gain, 12).tolist(), r.status
+    ([[2.0, 3.0]], 'converged')
+    >>> sorted(np.round(np.linalg.eigvals(A - B @ r).real, 12).tolist())
     [-2.0, -1.0]
     """
-    a = matrix(A, "A")
-    b = matrix(B, "B", vector_as="column")
-    re, im = _poles(poles)
-    k, report = _core.place(a, b, re, im, _method(method), _maxiter(maxiter),
-                            None if rtol is None else float(rtol), None if alpha is None else float(alpha),
-                            bool(dtime))
-    return PlacementResult(k, report)
+    _no_extra("place", removed)
+    sys = _system(A)
+    if sys is not None:
+        if poles is not None:
+            raise LuenbergerError("place(sys, poles): B comes from the model; pass the poles second")
+        poles, dt_given, dt = B, True, _model_dt(sys, dt, "place")
+        a, b = sys.A, sys.B
+    else:
+        a, b = matrix(A, "A"), matrix(B, "B", vector_as="column")
+        dt_given, dt = dt is not _UNSET, _dt(dt)
+    return _core.place(a, b, _poles(poles), _method(method), _count(maxiter, "maxiter"), _real(rtol, "rtol"),
+                       _real(alpha, "alpha"), dt, dt_given)
 
 
-def observer_gain(A, C, poles, form: str = "predictor", dt: Optional[float] = None, method: str = "auto", *,
+def observer_gain(A, C=None, poles=None, form: str = "predictor", dt=_UNSET, method: str = "auto", *,
                   maxiter: Optional[int] = None, rtol: Optional[float] = None) -> PlacementResult:
     """Observer gain by duality: ``eig(A - L C) = poles`` (predictor form).
 
@@ -227,6 +440,8 @@ def observer_gain(A, C, poles, form: str = "predictor", dt: Optional[float] = No
     ----------
     A, C : array_like
         The pair; for a discrete observer ``A`` is the discrete ``Ad``. A 1-D ``C`` is a row.
+        ``observer_gain(sys, poles)`` takes ``A``, ``C`` and ``dt`` from a :class:`StateSpace`
+        (such as the one :func:`c2d` returns).
     poles : array_like of complex
         Error-dynamics poles.
     form : {"predictor", "current"}
@@ -235,8 +450,10 @@ def observer_gain(A, C, poles, form: str = "predictor", dt: Optional[float] = No
         form ``xhat[k] = xbar + M (y[k] - C xbar - D u[k])``, error dynamics ``(I - M C) Ad``, poles
         placed on the pair ``(Ad, C Ad)``.
     dt : float, optional
-        Sample time; ``None`` means continuous time. It decides what "stable" means in the
-        warnings (unstable requested poles are allowed but warned) and is required for ``current``.
+        Sample time in seconds; absent or ``None`` means continuous time. It decides what
+        "stable" means in the warnings (unstable requested poles are allowed but warned, status
+        ``"unstable_poles"``) and is required for ``current``. Discrete-looking poles without
+        ``dt`` are refused (see the module docstring); ``dt=None`` passes them as continuous.
     method, maxiter, rtol
         As in :func:`place`.
 
@@ -244,7 +461,7 @@ def observer_gain(A, C, poles, form: str = "predictor", dt: Optional[float] = No
     -------
     PlacementResult
         ``.gain`` is ``L`` (n x p) or ``M``; ``.achieved_poles`` are the eigenvalues of the error
-        dynamics.
+        dynamics; ``.dt`` and ``.form`` say what was designed.
 
     Examples
     --------
@@ -252,20 +469,26 @@ def observer_gain(A, C, poles, form: str = "predictor", dt: Optional[float] = No
     >>> r = luenberger.observer_gain([[0, 1], [0, 0]], [1, 0], [-2, -2])
     >>> np.round(r.gain, 10).ravel().tolist()
     [4.0, 4.0]
+    >>> sys = luenberger.c2d([[0, 1], [0, 0]], [0, 1], [1, 0], dt=0.1)
+    >>> luenberger.observer_gain(sys, [0.5, 0.6]).dt
+    0.1
     """
-    a = matrix(A, "A")
-    c = matrix(C, "C")
-    re, im = _poles(poles)
-    if not isinstance(form, str):
-        raise LuenbergerError(f"form must be 'predictor' or 'current', got {form!r}")
-    gain, report = _core.observer_gain(a, c, re, im, form, _dt(dt), _method(method),
-                                       _maxiter(maxiter),
-                                       None if rtol is None else float(rtol))
-    return PlacementResult(gain, report)
+    sys = _system(A)
+    if sys is not None:
+        if poles is not None:
+            raise LuenbergerError("observer_gain(sys, poles): C comes from the model; pass the poles second")
+        poles, c, a = C, sys.C, sys.A
+        dt_given, dt = True, _model_dt(sys, dt, "observer_gain")
+    else:
+        a, c = matrix(A, "A"), matrix(C, "C")
+        dt_given, dt = dt is not _UNSET, _dt(dt)
+    form = _string(form, "form", "predictor, current")
+    return _core.observer_gain(a, c, _poles(poles), form, dt, dt_given, _method(method), _count(maxiter, "maxiter"),
+                               _real(rtol, "rtol"))
 
 
-def reduced_observer_gain(A, B, C, poles, dt: Optional[float] = None, method: str = "auto", *,
-                          maxiter: Optional[int] = None, rtol: Optional[float] = None) -> PlacementResult:
+def reduced_observer_gain(A, B=None, C=None, poles=None, dt=_UNSET, method: str = "auto", *,
+                          maxiter: Optional[int] = None, rtol: Optional[float] = None) -> ReducedObserverResult:
     """Reduced-order (Luenberger/Gopinath) observer for ``C = [I 0]``: estimates only the unmeasured states.
 
     With the state split as ``x = [x1; x2]``, ``x1 = y`` measured (``p`` states) and ``x2`` the
@@ -278,16 +501,18 @@ def reduced_observer_gain(A, B, C, poles, dt: Optional[float] = None, method: st
     A, B, C : array_like
         The model; ``C`` must be exactly ``[I_p 0]`` (a selection of the first ``p`` states, e.g.
         positions in the state order ``[q; qdot]``) with ``p < n``. A 1-D ``B`` is a column.
+        ``reduced_observer_gain(sys, poles)`` takes them and ``dt`` from a :class:`StateSpace`.
     poles : array_like of complex
         ``n - p`` poles of the estimation error of the unmeasured states.
     dt : float, optional
-        Sample time; ``None`` means continuous time.
+        Sample time in seconds; absent or ``None`` means continuous time (with the
+        forgotten-``dt`` guard of :func:`observer_gain`).
     method, maxiter, rtol
         As in :func:`place`.
 
     Returns
     -------
-    PlacementResult
+    ReducedObserverResult
         ``.gain`` is ``G`` ((n - p) x p); ``.F``, ``.H``, ``.J`` and ``.G`` are the matrices of the
         form above; ``.achieved_poles`` the eigenvalues of ``F``.
 
@@ -298,14 +523,17 @@ def reduced_observer_gain(A, B, C, poles, dt: Optional[float] = None, method: st
     >>> np.round(r.gain, 12).tolist(), np.round(r.F, 12).tolist()
     ([[5.0]], [[0.5]])
     """
-    a = matrix(A, "A")
-    b = matrix(B, "B", vector_as="column")
-    c = matrix(C, "C")
-    re, im = _poles(poles)
-    g, f, h, j, report = _core.reduced_observer_gain(a, b, c, re, im, _dt(dt), _method(method),
-                                                     _maxiter(maxiter),
-                                                     None if rtol is None else float(rtol))
-    return PlacementResult(g, report, G=g, F=f, H=h, J=j)
+    sys = _system(A)
+    if sys is not None:
+        if C is not None or poles is not None:
+            raise LuenbergerError("reduced_observer_gain(sys, poles): B and C come from the model; pass the poles second")
+        poles, a, b, c = B, sys.A, sys.B, sys.C
+        dt_given, dt = True, _model_dt(sys, dt, "reduced_observer_gain")
+    else:
+        a, b, c = matrix(A, "A"), matrix(B, "B", vector_as="column"), matrix(C, "C")
+        dt_given, dt = dt is not _UNSET, _dt(dt)
+    return _core.reduced_observer_gain(a, b, c, _poles(poles), dt, dt_given, _method(method),
+                                       _count(maxiter, "maxiter"), _real(rtol, "rtol"))
 
 
 def faster_poles(poles, factor: float, dt: Optional[float] = None) -> np.ndarray:
@@ -323,13 +551,14 @@ def faster_poles(poles, factor: float, dt: Optional[float] = None) -> np.ndarray
     >>> [round(z, 12) for z in luenberger.faster_poles([0.9], 2, dt=0.001).real.tolist()]
     [0.81]
     """
-    re, im = _poles(poles)
+    p = _poles(poles)
     try:
-        factor = float(factor)
-    except (TypeError, ValueError):
+        factor = _real(factor, "factor")
+    except LuenbergerError:
         raise LuenbergerError(f"factor must be a number, got {factor!r}") from None
-    out_re, out_im = _core.faster_poles(re, im, factor, _dt(dt) is not None)
-    return out_re + 1j * out_im
+    if factor is None:
+        raise LuenbergerError("factor must be a number, got None")
+    return _core.faster_poles(p, factor, _dt(dt) is not None)
 
 
 def _optional_vector(x, name):
@@ -401,8 +630,38 @@ class Observer:
         return self._inner.run(matrix(ys, "ys", vector_as="column"), matrix(us, "us", vector_as="column"))
 
 
+def _lock(lock):
+    if lock is None:
+        return None
+    items = list(lock.items()) if isinstance(lock, dict) else lock
+    if isinstance(items, (str, bytes)):
+        raise LuenbergerError(f"lock must be a dict {{joint: position}} or a list of (joint, position) pairs, got {lock!r}")
+    out = []
+    try:
+        items = list(items)
+    except TypeError:
+        raise LuenbergerError(f"lock must be a dict {{joint: position}} or a list of (joint, position) pairs, "
+                              f"got {lock!r}") from None
+    for item in items:
+        if isinstance(item, (str, bytes)) or not hasattr(item, "__len__") or len(item) != 2:
+            raise LuenbergerError(f"lock entries must be (joint, position) pairs, got {item!r}")
+        name, pos = item
+        if not isinstance(name, str):
+            raise LuenbergerError(f"lock: the joint name must be a string, got {name!r}")
+        out.append((name, _real(pos, f"lock position of {name!r}")))
+    return out
+
+
+def _path(path) -> str:
+    try:
+        p = os.fspath(path)
+    except TypeError:
+        raise LuenbergerError(f"path must be a str or os.PathLike naming a URDF file, got {path!r}") from None
+    return os.fsdecode(p) if isinstance(p, bytes) else p
+
+
 def linearize_urdf(path, q0, qd0=None, tau0=None, *, joints=None, lock=None, measured=None, mimic: str = "follow",
-                   gravity=None, damping: str = "viscous") -> Report:
+                   gravity=None, damping: str = "viscous") -> Linearization:
     """Linearize a fixed-base URDF robot at ``(q0, qd0, tau0)`` with exact (analytic) derivatives.
 
     ``M(q) qdd + C(q, qd) qd + g(q) = tau`` becomes ``dx/dt = A x + B u``, ``y = C x`` in deviation
@@ -433,27 +692,20 @@ def linearize_urdf(path, q0, qd0=None, tau0=None, *, joints=None, lock=None, mea
 
     Returns
     -------
-    Report
-        ``A``, ``B``, ``C``, ``D`` (numpy arrays), ``x0``, ``u0``, ``y0``, ``drift``,
-        ``equilibrium``, ``qdd0``, ``coordinates``, ``measured``, ``friction``, ``locked``.
+    Linearization
+        ``A``, ``B``, ``C``, ``D`` (numpy arrays), ``x0``, ``u0``, ``y0``, ``drift``, ``qdd0``,
+        ``equilibrium``, ``drift_norm_inf``, ``tau0_source`` (``"gravity_compensation"`` or
+        ``"given"``), ``damping``, ``coordinates``, ``measured``, ``friction``
+        (:class:`JointFriction`), ``locked`` (:class:`LockedJoint`). It can be passed to
+        :func:`c2d` and the design functions in place of the matrices.
     """
-    if isinstance(lock, dict):
-        lock = list(lock.items())
-    lock_list = None if lock is None else [(str(name), float(pos)) for name, pos in lock]
     opt = (lambda v, name: None if v is None else vector(v, name).tolist())
-    text = _core.linearize_urdf(os.fspath(path), vector(q0, "q0").tolist(), opt(qd0, "qd0"), opt(tau0, "tau0"),
-                                None if joints is None else [str(j) for j in joints], lock_list,
-                                None if measured is None else [str(m) for m in measured], str(mimic),
-                                None if gravity is None else [float(g) for g in vector(gravity, "gravity")],
-                                str(damping))
-    raw = json.loads(text)
-    for key in ("A", "B", "C", "D"):
-        raw[key] = np.array(raw[key], dtype=float).reshape(len(raw[key]), -1) if raw[key] else np.zeros((0, 0))
-    for key in ("x0", "u0", "y0", "drift", "qdd0"):
-        raw[key] = np.array(raw[key], dtype=float)
-    rep = Report.__new__(Report)
-    object.__setattr__(rep, "_raw", {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in raw.items()})
-    object.__setattr__(rep, "_fields", {k: (v if isinstance(v, np.ndarray) else Report(v) if isinstance(v, dict)
-                                             else [Report(x) if isinstance(x, dict) else x for x in v]
-                                             if isinstance(v, list) else v) for k, v in raw.items()})
-    return rep
+    g = None
+    if gravity is not None:
+        g = vector(gravity, "gravity").tolist()
+        if len(g) != 3:
+            raise LuenbergerError(f"gravity must have 3 entries (x, y, z in the base frame), got {len(g)}")
+    return _core.linearize_urdf(_path(path), vector(q0, "q0").tolist(), opt(qd0, "qd0"), opt(tau0, "tau0"),
+                                _names(joints, "joints"), _lock(lock), _names(measured, "measured"),
+                                _string(mimic, "mimic", "follow, lock"),
+                                g, _string(damping, "damping", "viscous, rigid_body"))

@@ -8,6 +8,9 @@ layout: the core copies element by element) before it reaches the Rust core, whi
 
 from __future__ import annotations
 
+import numbers
+import sys
+
 import numpy as np
 
 from ._core import LuenbergerError
@@ -21,7 +24,7 @@ def matrix(x, name: str, vector_as: str = "row") -> np.ndarray:
         raise LuenbergerError(f"matrix {name} is missing")
     try:
         arr = np.asarray(x)
-    except (TypeError, ValueError) as e:  # ragged lists and the like
+    except (TypeError, ValueError, OverflowError) as e:  # ragged lists and the like
         raise LuenbergerError(f"matrix {name} is not a rectangular array of numbers: {e}") from None
     if arr.dtype == object:
         raise LuenbergerError(f"matrix {name} is not a rectangular array of numbers")
@@ -31,7 +34,7 @@ def matrix(x, name: str, vector_as: str = "row") -> np.ndarray:
         arr = arr.real
     try:
         arr = arr.astype(np.float64, copy=False)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise LuenbergerError(f"matrix {name} does not hold numbers (dtype {arr.dtype})") from None
     if arr.ndim == 0:
         arr = arr.reshape(1, 1)
@@ -55,13 +58,17 @@ def vector(x, name: str) -> np.ndarray:
     return arr.ravel().copy()
 
 
-def poles(p, name: str = "poles"):
-    """Poles as (real parts, imaginary parts), 1-D; a 1xN row or Nx1 column is accepted."""
+def poles(p, name: str = "poles") -> np.ndarray:
+    """Poles as a 1-D complex128 array; a 1xN row or Nx1 column is accepted."""
+    if type(p) is np.ndarray and p.ndim == 1 and p.dtype == np.complex128:
+        return p  # the common case, kept cheap
     if p is None:
         raise LuenbergerError(f"{name} are missing")
+    if isinstance(p, (str, bytes)):
+        raise LuenbergerError(f"{name} must be numbers (real or complex), got {p!r}")
     try:
         arr = np.asarray(p, dtype=np.complex128)
-    except (TypeError, ValueError) as e:
+    except (TypeError, ValueError, OverflowError) as e:
         raise LuenbergerError(f"{name} must be numbers (real or complex): {e}") from None
     if arr.ndim == 0:
         arr = arr.reshape(1)
@@ -69,10 +76,56 @@ def poles(p, name: str = "poles"):
         arr = arr.ravel()
     elif arr.ndim != 1:
         raise LuenbergerError(f"{name} must be a 1-D sequence, got shape {arr.shape}")
-    return np.ascontiguousarray(arr.real, dtype=np.float64), np.ascontiguousarray(arr.imag, dtype=np.float64)
+    return arr
 
 
-def complex_vector(re, im) -> np.ndarray:
-    """Joins the core's (real, imaginary) pair into a complex array; real when every imaginary part is 0."""
-    out = np.asarray(re) + 1j * np.asarray(im)
-    return out
+def real(x, name: str):
+    """``x`` as a Python float: a real number (bool, complex and strings refused); ``None`` stays ``None``.
+
+    Finiteness and range are checked where the value is used (the Rust core names the option)."""
+    if x is None:
+        return None
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Real):
+        raise LuenbergerError(f"{name} must be a real number, got {x!r}")
+    try:
+        return float(x)
+    except (OverflowError, ValueError) as e:  # an int beyond the float range
+        raise LuenbergerError(f"{name} is not representable as a float: {e}") from None
+
+
+# The largest iteration bound the core takes (a Rust usize on 64-bit machines is larger still).
+MAX_ITERATIONS = sys.maxsize
+
+
+def count(x, name: str):
+    """``x`` as a positive Python int no larger than :data:`MAX_ITERATIONS`; ``None`` stays ``None``."""
+    if x is None:
+        return None
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Integral) or x < 1:
+        raise LuenbergerError(f"{name} must be a positive integer, got {x!r}")
+    if x > MAX_ITERATIONS:
+        raise LuenbergerError(f"{name} = {x} exceeds the largest supported bound {MAX_ITERATIONS} (sys.maxsize)")
+    return int(x)
+
+
+def string(x, name: str, choices: str) -> str:
+    """``x`` if it is a ``str``; otherwise the error names the choices."""
+    if not isinstance(x, str):
+        raise LuenbergerError(f"{name} must be a string, one of {choices}; got {x!r}")
+    return x
+
+
+def names(x, name: str):
+    """A list of names (``str``); a bare string is refused (it is not a list of joints)."""
+    if x is None:
+        return None
+    if isinstance(x, (str, bytes)):
+        raise LuenbergerError(f"{name} must be a list of names, not the single string {x!r}: write [{x!r}]")
+    try:
+        items = list(x)
+    except TypeError:
+        raise LuenbergerError(f"{name} must be a list of names, got {x!r}") from None
+    bad = [v for v in items if not isinstance(v, str)]
+    if bad:
+        raise LuenbergerError(f"{name} must hold strings; {bad[0]!r} is not one")
+    return items

@@ -1,0 +1,214 @@
+//! Placement from Python: state feedback, observer gains, the reduced-order observer and the
+//! faster-poles rule. Arrays come in as numpy arrays and results go out as the typed classes of
+//! [`crate::results`]; nothing is serialized on the way.
+
+use crate::results::{complex_array, PlacementResult, ReducedObserverResult};
+use crate::{err, mat, Array2, LuenbergerError};
+use luenberger::pole_placement::{PartialPlacement, PlaceOptions, TimeDomain};
+use luenberger::{
+    reduced_order, Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm,
+};
+use numpy::{Complex64, PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+
+type Poles<'py> = PyReadonlyArray1<'py, Complex64>;
+
+fn poles(p: &Poles<'_>) -> Vec<Complex<f64>> {
+    p.as_array().iter().map(|z| Complex::new(z.re, z.im)).collect()
+}
+
+fn format_poles(p: &[Complex<f64>]) -> String {
+    let items: Vec<String> = p
+        .iter()
+        .map(|z| if z.im == 0.0 { format!("{}", z.re) } else { format!("{}{:+}j", z.re, z.im) })
+        .collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// The guard for a forgotten `dt`: without `dt` a design is continuous, and poles that all lie
+/// inside the unit circle while some have `Re >= 0` (unstable as continuous poles, stable as
+/// discrete ones) are almost surely discrete poles. Such a call is refused with a message naming
+/// both ways out, instead of designing a continuous observer and warning about "unstable" poles.
+/// `dt_given` is true when the caller passed `dt` explicitly (`dt=None` included).
+pub(crate) fn check_forgotten_dt(p: &[Complex<f64>], dt: Option<f64>, dt_given: bool) -> PyResult<()> {
+    if dt_given || dt.is_some() || p.is_empty() {
+        return Ok(());
+    }
+    let inside = p.iter().all(|z| z.norm() < 1.0);
+    let unstable_if_continuous = p.iter().filter(|z| z.re >= 0.0).count();
+    if inside && unstable_if_continuous > 0 {
+        return Err(LuenbergerError::new_err(format!(
+            "dt is missing, so this is a continuous-time design, but the poles {} all lie inside the unit circle and \
+             {unstable_if_continuous} of them would be unstable in continuous time (Re >= 0): they look like discrete poles. \
+             Pass dt=<sample time in seconds> for a discrete model (or design on the StateSpace that c2d returns, which \
+             carries dt), or pass dt=None to design in continuous time on purpose",
+            format_poles(p)
+        )));
+    }
+    Ok(())
+}
+
+fn place_options(
+    method: &str,
+    maxiter: Option<usize>,
+    rtol: Option<f64>,
+    alpha: Option<f64>,
+    discrete: bool,
+) -> PyResult<PlaceOptions> {
+    let method: luenberger::PlacementMethod = method.parse().map_err(err)?;
+    let mut opts = PlaceOptions::with_method(method);
+    if let Some(it) = maxiter {
+        opts.max_iterations = it;
+    }
+    if let Some(r) = rtol {
+        opts.relative_tolerance = r;
+    }
+    if let Some(alpha) = alpha {
+        let domain = if discrete { TimeDomain::Discrete } else { TimeDomain::Continuous };
+        opts.partial = Some(PartialPlacement { domain, alpha });
+    }
+    Ok(opts)
+}
+
+/// A model for a design on the pair (A, B) or (A, C): the missing matrix is a zero column/row,
+/// which neither the gain nor the report depends on.
+fn design_model(
+    a: DMatrix<f64>,
+    b: Option<DMatrix<f64>>,
+    c: Option<DMatrix<f64>>,
+    dt: Option<f64>,
+) -> luenberger::Result<Model> {
+    let n = a.nrows();
+    let b = b.unwrap_or_else(|| DMatrix::zeros(n, 1));
+    let c = c.unwrap_or_else(|| DMatrix::zeros(1, a.ncols()));
+    Ok(match dt {
+        None => Model::Continuous(ContinuousStateSpace::new(a, b, c, None)?),
+        Some(ts) => Model::Discrete(DiscreteStateSpace::new(a, b, c, None, ts)?),
+    })
+}
+
+/// State feedback K with eig(A − B K) = poles, on a continuous model or a discrete one (`dt`).
+#[pyfunction]
+#[pyo3(signature = (a, b, poles_, method, maxiter, rtol, alpha, dt, dt_given))]
+#[allow(clippy::too_many_arguments)]
+pub fn place<'py>(
+    py: Python<'py>,
+    a: Array2<'py>,
+    b: Array2<'py>,
+    poles_: Poles<'py>,
+    method: &str,
+    maxiter: Option<usize>,
+    rtol: Option<f64>,
+    alpha: Option<f64>,
+    dt: Option<f64>,
+    dt_given: bool,
+) -> PyResult<PlacementResult> {
+    let p = poles(&poles_);
+    check_forgotten_dt(&p, dt, dt_given)?;
+    let opts = place_options(method, maxiter, rtol, alpha, dt.is_some())?;
+    let (a, b) = (mat(&a), mat(&b));
+    let design = py
+        .detach(|| design_model(a, Some(b), None, dt).and_then(|m| luenberger::state_feedback(&m, &p, &opts)))
+        .map_err(err)?;
+    Ok(PlacementResult::new(py, &design.gain, design.report, dt, None))
+}
+
+fn observer_form(form: &str) -> PyResult<(ObserverForm, &'static str)> {
+    match form.trim().to_ascii_lowercase().as_str() {
+        "predictor" => Ok((ObserverForm::Predictor, "predictor")),
+        "current" | "filter" => Ok((ObserverForm::Current, "current")),
+        other => Err(LuenbergerError::new_err(format!(
+            "unknown observer form `{other}`; expected one of: predictor, current"
+        ))),
+    }
+}
+
+/// Observer gain for (A, C) by duality.
+#[pyfunction]
+#[pyo3(signature = (a, c, poles_, form, dt, dt_given, method, maxiter, rtol))]
+#[allow(clippy::too_many_arguments)]
+pub fn observer_gain<'py>(
+    py: Python<'py>,
+    a: Array2<'py>,
+    c: Array2<'py>,
+    poles_: Poles<'py>,
+    form: &str,
+    dt: Option<f64>,
+    dt_given: bool,
+    method: &str,
+    maxiter: Option<usize>,
+    rtol: Option<f64>,
+) -> PyResult<PlacementResult> {
+    let p = poles(&poles_);
+    let (form, form_name) = observer_form(form)?;
+    check_forgotten_dt(&p, dt, dt_given)?;
+    let opts = place_options(method, maxiter, rtol, None, dt.is_some())?;
+    let (a, c) = (mat(&a), mat(&c));
+    let design = py
+        .detach(|| {
+            design_model(a, None, Some(c), dt).and_then(|m| luenberger::observer_gain(&m, &p, form, &opts))
+        })
+        .map_err(err)?;
+    Ok(PlacementResult::new(py, &design.gain, design.report, dt, Some(form_name)))
+}
+
+/// Reduced-order observer for C = [I 0].
+#[pyfunction]
+#[pyo3(signature = (a, b, c, poles_, dt, dt_given, method, maxiter, rtol))]
+#[allow(clippy::too_many_arguments)]
+pub fn reduced_observer_gain<'py>(
+    py: Python<'py>,
+    a: Array2<'py>,
+    b: Array2<'py>,
+    c: Array2<'py>,
+    poles_: Poles<'py>,
+    dt: Option<f64>,
+    dt_given: bool,
+    method: &str,
+    maxiter: Option<usize>,
+    rtol: Option<f64>,
+) -> PyResult<ReducedObserverResult> {
+    let p = poles(&poles_);
+    check_forgotten_dt(&p, dt, dt_given)?;
+    let opts = place_options(method, maxiter, rtol, None, dt.is_some())?;
+    let (a, b, c) = (mat(&a), mat(&b), mat(&c));
+    let (design, form) = py
+        .detach(|| {
+            let model = design_model(a, Some(b), Some(c), dt)?;
+            let design = reduced_order::reduced_order_observer(&model, &p, &opts)?;
+            let form = design.gopinath_form()?;
+            Ok::<_, luenberger::Error>((design, form))
+        })
+        .map_err(err)?;
+    Ok(ReducedObserverResult::new(py, &form, design.report, dt))
+}
+
+/// Poles `factor` times faster: s -> factor·s (continuous), z -> z^factor (discrete).
+#[pyfunction]
+pub fn faster_poles<'py>(
+    py: Python<'py>,
+    poles_: Poles<'py>,
+    factor: f64,
+    discrete: bool,
+) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
+    let p = poles(&poles_);
+    let domain = if discrete { TimeDomain::Discrete } else { TimeDomain::Continuous };
+    let out = luenberger::faster_poles(&p, factor, domain).map_err(err)?;
+    Ok(complex_array(py, &out))
+}
+
+/// For `tools/bench_python.py`: seconds per call of the plain Rust `luenberger::place` (default
+/// options) on already converted matrices, over `reps` calls, timed inside Rust. The Python
+/// overhead of `luenberger.place` is its per-call time minus this, measured in the same process.
+#[pyfunction]
+pub fn _bench_place_rust(a: Array2<'_>, b: Array2<'_>, poles_: Poles<'_>, reps: usize) -> PyResult<f64> {
+    let p = poles(&poles_);
+    let (a, b) = (mat(&a), mat(&b));
+    let opts = PlaceOptions::default();
+    let reps = reps.max(1);
+    let start = std::time::Instant::now();
+    for _ in 0..reps {
+        std::hint::black_box(luenberger::place(&a, &b, &p, &opts).map_err(err)?);
+    }
+    Ok(start.elapsed().as_secs_f64() / reps as f64)
+}

@@ -1,0 +1,187 @@
+"""The shape of the Python API: dt everywhere, StateSpace carrying dt, typed results that match
+their stubs, python-control's `A - B @ K`, `__all__` and `__version__`."""
+
+import ast
+import inspect
+import pathlib
+import warnings
+from importlib import metadata
+
+import numpy as np
+import pytest
+
+import luenberger
+from luenberger import LuenbergerError
+from conftest import assert_poles_close
+
+STUB = pathlib.Path(__file__).resolve().parents[1] / "python" / "luenberger" / "__init__.pyi"
+
+# The lesson's 2-DOF model, state [q1, q2, qd1, qd2], positions measured.
+AC = np.array([[0, 0, 1, 0], [0, 0, 0, 1], [0, 0, -1.0, 0], [0, 0, 0, -1.0]])
+BC = np.array([[0, 0], [0, 0], [5.0, 0], [0, 5.0]])
+CM = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])
+DISCRETE_POLES = [0.3, 0.35, 0.4, 0.45]
+
+
+def test_c2d_returns_a_state_space_that_unpacks_and_carries_dt():
+    sys = luenberger.c2d(AC, BC, CM, dt=1e-3)
+    assert isinstance(sys, luenberger.StateSpace)
+    assert sys.dt == 1e-3 and sys.isdtime()
+    Ad, Bd, Cd, Dd = sys
+    np.testing.assert_array_equal(Ad, sys.A)
+    np.testing.assert_array_equal(Bd, sys.B)
+    np.testing.assert_array_equal(Cd, CM)
+    assert Dd.shape == (2, 2) and len(sys) == 4 and sys[0] is sys.A
+    # scipy's positional form on a model object
+    again = luenberger.c2d(luenberger.StateSpace(AC, BC, CM), 1e-3)
+    np.testing.assert_array_equal(again.A, sys.A)
+    with pytest.raises(LuenbergerError, match="already discrete"):
+        luenberger.c2d(sys, dt=1e-3)
+
+
+def test_a_design_on_the_discretized_model_needs_no_dt():
+    sys = luenberger.c2d(AC, BC, CM, dt=1e-3)
+    via_model = luenberger.observer_gain(sys, DISCRETE_POLES)
+    raw = luenberger.observer_gain(sys.A, sys.C, DISCRETE_POLES, dt=1e-3)
+    assert via_model.dt == 1e-3 and via_model.form == "predictor"
+    np.testing.assert_array_equal(via_model.gain, raw.gain)
+    assert via_model.status == "converged" and via_model.warnings == []
+    assert_poles_close(np.linalg.eigvals(sys.A - via_model.gain @ sys.C), DISCRETE_POLES)
+    # the same for state feedback, the reduced observer and the analyses
+    k = luenberger.place(sys, [0.9, 0.91, 0.92, 0.93])
+    assert k.dt == 1e-3 and k.status == "converged"
+    red = luenberger.reduced_observer_gain(sys, [0.4, 0.45])
+    assert red.dt == 1e-3
+    assert luenberger.observability(sys).dt == 1e-3
+    assert luenberger.controllability(sys).controllable
+    # a dt that contradicts the model's is refused, the same one is accepted
+    with pytest.raises(LuenbergerError, match="carries dt"):
+        luenberger.observer_gain(sys, DISCRETE_POLES, dt=1e-2)
+    assert luenberger.observer_gain(sys, DISCRETE_POLES, dt=1e-3).dt == 1e-3
+
+
+def test_forgetting_dt_on_raw_discrete_matrices_is_an_error_not_a_wrong_warning():
+    Ad, _, C, _ = luenberger.c2d(AC, BC, CM, dt=1e-3)
+    for call in (lambda: luenberger.observer_gain(Ad, C, DISCRETE_POLES),
+                 lambda: luenberger.place(Ad, np.eye(4)[:, :2], DISCRETE_POLES),
+                 lambda: luenberger.reduced_observer_gain(Ad, np.eye(4)[:, :2], C, [0.4, 0.45])):
+        with pytest.raises(LuenbergerError, match="Pass dt=<sample time in seconds>") as info:
+            call()
+        assert "dt=None" in str(info.value)
+    # dt=None says "continuous on purpose": the design runs and warns about the unstable poles
+    r = luenberger.observer_gain(Ad, C, DISCRETE_POLES, dt=None)
+    assert r.dt is None and r.status == "unstable_poles"
+    assert any("not stable" in w for w in r.warnings)
+    # with dt the same poles are stable: no warning
+    assert luenberger.observer_gain(Ad, C, DISCRETE_POLES, dt=1e-3).warnings == []
+    # continuous poles without dt are not affected
+    assert luenberger.observer_gain(AC, CM, [-10, -11, -12, -13]).status == "converged"
+
+
+def test_python_control_users_write_A_minus_B_at_K():
+    A = np.array([[0.0, 1.0], [-2.0, -3.0]])
+    B = np.array([[0.0], [1.0]])
+    K = luenberger.place(A, B, [-4, -5])
+    assert_poles_close(np.linalg.eigvals(A - B @ K), [-4, -5], rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(np.asarray(K), K.gain)
+    np.testing.assert_array_equal(K @ np.ones(2), K.gain @ np.ones(2))
+    assert np.asarray(K, dtype=np.float32).dtype == np.float32
+    with pytest.raises(AttributeError, match=r"\.gain"):
+        K.T  # noqa: B018
+    with pytest.raises(TypeError, match=r"\.gain"):
+        K[0]  # noqa: B018
+
+
+def test_all_holds_the_api_only_and_version_comes_from_metadata():
+    assert luenberger.__version__ == metadata.version("luenberger")
+    for name in luenberger.__all__:
+        obj = getattr(luenberger, name)
+        assert inspect.isclass(obj) or inspect.isfunction(obj), name
+        assert obj.__module__ in ("luenberger", "luenberger._core"), (name, obj.__module__)
+        assert not name.startswith("_")
+    assert not {"np", "os", "json", "Optional", "Tuple", "metadata"} & set(luenberger.__all__)
+    public = {n for n, v in vars(luenberger).items()
+              if not n.startswith("_") and (inspect.isfunction(v) or inspect.isclass(v))
+              and getattr(v, "__module__", "") in ("luenberger", "luenberger._core")}
+    assert public == set(luenberger.__all__)
+
+
+def _stub_classes():
+    tree = ast.parse(STUB.read_text())
+    out = {}
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            names = set()
+            for item in node.body:
+                if isinstance(item, ast.AnnAssign) and isinstance(item.target, ast.Name):
+                    names.add(item.target.id)
+                elif isinstance(item, ast.FunctionDef):
+                    names.add(item.name)
+            out[node.name] = names
+    return out
+
+
+RESULT_CLASSES = ["PlacementResult", "ReducedObserverResult", "ObservabilityReport", "ControllabilityReport",
+                  "RankReport", "ModeReport", "Linearization", "JointFriction", "LockedJoint"]
+
+
+@pytest.mark.parametrize("name", RESULT_CLASSES)
+def test_every_result_field_is_stubbed_and_every_stubbed_field_exists(name):
+    cls = getattr(luenberger, name)
+    fields = {n for n, v in vars(cls).items() if not n.startswith("_") and inspect.isdatadescriptor(v)}
+    stubbed = _stub_classes()[name]
+    assert fields, name
+    assert fields <= stubbed, fields - stubbed
+    assert {n for n in stubbed if not n.startswith("_") and n not in fields} <= {"isdtime"}, stubbed - fields
+
+
+def test_reports_are_typed_and_complex_fields_are_complex():
+    A = np.array([[-1.0, 0, 0], [-2, -2, -2], [-1, 0, -3]])
+    B = np.array([[1.0, 0], [0, 2], [0, 1]])
+    obs = luenberger.observability(A.T, B.T)
+    assert isinstance(obs, luenberger.ObservabilityReport)
+    assert obs.hidden_modes.dtype == np.complex128 and obs.offending_modes.dtype == np.complex128
+    assert isinstance(obs.modes[0], luenberger.ModeReport) and isinstance(obs.modes[0].eigenvalue, complex)
+    assert obs.matrix_rank.singular_values.dtype == np.float64
+    assert all(isinstance(w, str) for w in obs.warnings)
+    with pytest.raises(AttributeError):
+        obs.holds  # noqa: B018  (renamed: observable)
+    ctrl = luenberger.controllability(A, B)
+    assert isinstance(ctrl, luenberger.ControllabilityReport)
+    assert (ctrl.controllable, ctrl.stabilizable, ctrl.status) == (False, True, "stabilizable")
+    with pytest.raises(AttributeError):
+        ctrl.observable  # noqa: B018
+    unstable = luenberger.controllability([[1.0, 0], [0, -1]], [[0.0], [1]])
+    assert unstable.status == "unstabilizable" and len(unstable.offending_modes) == 1
+    assert abs(unstable.offending_modes[0] - 1) < 1e-12
+    r = luenberger.place([[0.0, 1], [0, 0]], [0, 1], [-1 + 1j, -1 - 1j])
+    assert r.achieved_poles.dtype == np.complex128 and r.requested_poles.dtype == np.complex128
+    assert isinstance(r.iterations, int) and isinstance(r.method, str) and r.method in ("robust", "schur", "ackermann")
+    with pytest.raises(AttributeError):
+        r.gain = np.zeros((1, 2))  # results are read-only
+
+
+def test_status_reports_the_iteration_limit():
+    rng = np.random.default_rng(20261217)
+    A, B = rng.standard_normal((8, 8)), rng.standard_normal((8, 3))
+    r = luenberger.place(A, B, -np.arange(1.0, 9.0), method="robust", maxiter=1, rtol=1e-300)
+    assert r.status == "iteration_limit" and any("not converged" in w for w in r.warnings)
+
+
+def test_status_and_warnings_of_an_unstable_continuous_feedback():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = luenberger.place([[0.0, 1], [0, 0]], [0, 1], [1.0, -1.0])
+    assert r.status == "unstable_poles" and r.dt is None
+
+
+def test_linearization_is_typed_and_feeds_c2d():
+    data = pathlib.Path(__file__).resolve().parents[2] / "luenberger-robot" / "tests" / "data" / "robots"
+    lin = luenberger.linearize_urdf(data / "double_pendulum.urdf", [0.3, -0.2])
+    assert isinstance(lin, luenberger.Linearization)
+    assert lin.A.shape == (4, 4) and lin.x0.shape == (4,) and lin.qdd0.shape == (2,)
+    assert lin.damping == "viscous" and isinstance(lin.drift_norm_inf, float)
+    assert all(isinstance(f, luenberger.JointFriction) for f in lin.friction)
+    sys = luenberger.c2d(lin, dt=1e-3)
+    np.testing.assert_array_equal(sys.A, luenberger.c2d(lin.A, lin.B, lin.C, lin.D, dt=1e-3).A)
+    assert luenberger.observability(lin).observable
