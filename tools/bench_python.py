@@ -67,31 +67,49 @@ def chain_urdf(links: int) -> str:
     return "\n".join(parts)
 
 
+def interleaved(python_call, rust_call, calls, rounds):
+    """Per-call minimum over `rounds` short rounds of `calls` calls each, Python and Rust rounds
+    alternating. Both are timed with the CPU time of this thread (time.thread_time: other
+    processes on a loaded machine do not count; the Rust loop runs on this thread too, and its own
+    wall-clock figure is ignored), and the minimum of short rounds is taken."""
+    import time
+    best_py = best_rust = float("inf")
+    for _ in range(rounds):
+        start = time.thread_time()
+        for _ in range(calls):
+            python_call()
+        best_py = min(best_py, (time.thread_time() - start) / calls)
+        start = time.thread_time()
+        rust_call(calls)
+        best_rust = min(best_rust, (time.thread_time() - start) / calls)
+    return best_py, best_rust
+
+
 def overhead():
     """Per-call cost of the binding over the Rust work it wraps, measured in the same process."""
     from luenberger import _core
 
-    print("\nbinding overhead: Python call minus the same Rust call timed inside the extension")
+    print("\nbinding overhead: Python call minus the same Rust work timed inside the extension "
+          "(thread CPU time, minimum per call over short interleaved rounds)")
     A, B, p = case(4, 2, 11)
-    reps = 20000
-    t_py = best_time(lambda: luenberger.place(A, B, p), budget=1.0)
-    t_rust = min(_core._bench_place_rust(A, B, p, reps) for _ in range(7))
-    print(f"place n=4 m=2 (ndarray inputs): python {t_py*1e6:.2f} us, rust {t_rust*1e6:.2f} us, "
+    t_py, t_rust = interleaved(lambda: luenberger.place(A, B, p), lambda k: _core._bench_place_rust(A, B, p, k),
+                               calls=50, rounds=300)
+    print(f"place n=4 m=2 (ndarray inputs): python {t_py*1e6:.2f} us, rust luenberger::place {t_rust*1e6:.2f} us, "
           f"overhead {(t_py - t_rust)*1e6:.2f} us")
     Al, Bl, pl = A.tolist(), B.tolist(), p.tolist()
-    t_list = best_time(lambda: luenberger.place(Al, Bl, pl), budget=1.0)
-    print(f"place n=4 m=2 (nested lists):   python {t_list*1e6:.2f} us, overhead {(t_list - t_rust)*1e6:.2f} us")
+    t_py, t_rust = interleaved(lambda: luenberger.place(Al, Bl, pl), lambda k: _core._bench_place_rust(A, B, p, k),
+                               calls=50, rounds=100)
+    print(f"place n=4 m=2 (nested lists):   python {t_py*1e6:.2f} us, rust luenberger::place {t_rust*1e6:.2f} us, "
+          f"overhead {(t_py - t_rust)*1e6:.2f} us")
     with tempfile.TemporaryDirectory() as tmp:
-        for links in (100, 1000):
+        for links, calls, rounds in ((100, 5, 10), (1000, 1, 3)):
             path = pathlib.Path(tmp) / f"chain{links}.urdf"
             path.write_text(chain_urdf(links))
             q0 = [0.1] * links
-            budget = 1.0 if links <= 100 else 3.0
-            t_py = best_time(lambda: luenberger.linearize_urdf(path, q0), budget=budget)
-            rounds = max(1, int(budget / 7 / max(_core._bench_linearize_rust(path, q0, 1), 1e-7)))
-            t_rust = min(_core._bench_linearize_rust(path, q0, rounds) for _ in range(7))
+            t_py, t_rust = interleaved(lambda: luenberger.linearize_urdf(path, q0),
+                                       lambda k: _core._bench_linearize_rust(path, q0, k), calls=calls, rounds=rounds)
             print(f"linearize_urdf chain of {links} links (n = {2 * links}): python {t_py*1e3:.3f} ms, "
-                  f"rust {t_rust*1e3:.3f} ms, overhead {(t_py - t_rust)*1e3:.3f} ms "
+                  f"rust load+linearize {t_rust*1e3:.3f} ms, overhead {(t_py - t_rust)*1e3:.3f} ms "
                   f"({(t_py - t_rust) / t_rust * 100:.1f} %)")
 
 

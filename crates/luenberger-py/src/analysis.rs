@@ -1,11 +1,13 @@
 //! Models and their analysis from Python: validation, discretization, the Kalman matrices and the
 //! observability/controllability reports (typed classes, no serialization).
 
+use crate::design::{dmat as mat, In2 as Array2};
 use crate::results::{ControllabilityReport, ObservabilityReport};
-use crate::{err, mat, to_py, Array2, LuenbergerError, Out2};
+use crate::{err, to_py, LuenbergerError, Out2};
 use luenberger::discretize::{discretize, Method};
 use luenberger::observability::{self, AnalysisOptions};
 use luenberger::{ContinuousStateSpace, DMatrix, DiscreteStateSpace};
+use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 
 /// Checks a state-space quadruple the way every luenberger function does; returns (n, m, p).
@@ -102,7 +104,7 @@ pub fn observability_report(
     staircase_tol: Option<f64>,
     margin: f64,
 ) -> PyResult<ObservabilityReport> {
-    let b = DMatrix::zeros(a.as_array().nrows(), 1);
+    let b = DMatrix::zeros(a.shape()[0], 1);
     let (a, c) = (mat(&a), mat(&c));
     let opts = options(rank_tol, pbh_tol, staircase_tol, margin);
     let report = py
@@ -131,7 +133,7 @@ pub fn controllability_report(
     staircase_tol: Option<f64>,
     margin: f64,
 ) -> PyResult<ControllabilityReport> {
-    let c = DMatrix::zeros(1, a.as_array().ncols());
+    let c = DMatrix::zeros(1, a.shape()[1]);
     let (a, b) = (mat(&a), mat(&b));
     let opts = options(rank_tol, pbh_tol, staircase_tol, margin);
     let report = py

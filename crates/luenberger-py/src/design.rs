@@ -3,18 +3,28 @@
 //! [`crate::results`]; nothing is serialized on the way.
 
 use crate::results::{complex_array, PlacementResult, ReducedObserverResult};
-use crate::{err, mat, Array2, LuenbergerError};
+use crate::{err, LuenbergerError};
 use luenberger::pole_placement::{PartialPlacement, PlaceOptions, TimeDomain};
 use luenberger::{
     reduced_order, Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm,
 };
-use numpy::{Complex64, PyArray1, PyReadonlyArray1};
+use numpy::{Complex64, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 
-type Poles<'py> = PyReadonlyArray1<'py, Complex64>;
+/// A float64 matrix argument. Taken as the array itself and copied element by element (any
+/// memory layout) without numpy's borrow tracking, which costs about as much as a small
+/// placement's conversion: the array is only read, and only while the GIL is held.
+pub(crate) type In2<'py> = Bound<'py, PyArray2<f64>>;
+type Poles<'py> = Bound<'py, PyArray1<Complex64>>;
+
+/// The matrix of an [`In2`] argument.
+pub(crate) fn dmat(a: &In2<'_>) -> DMatrix<f64> {
+    let v = a.to_owned_array();
+    DMatrix::from_fn(v.nrows(), v.ncols(), |i, j| v[(i, j)])
+}
 
 fn poles(p: &Poles<'_>) -> Vec<Complex<f64>> {
-    p.as_array().iter().map(|z| Complex::new(z.re, z.im)).collect()
+    p.to_owned_array().iter().map(|z| Complex::new(z.re, z.im)).collect()
 }
 
 fn format_poles(p: &[Complex<f64>]) -> String {
@@ -93,8 +103,8 @@ fn design_model(
 #[allow(clippy::too_many_arguments)]
 pub fn place<'py>(
     py: Python<'py>,
-    a: Array2<'py>,
-    b: Array2<'py>,
+    a: In2<'py>,
+    b: In2<'py>,
     poles_: Poles<'py>,
     method: &str,
     maxiter: Option<usize>,
@@ -106,7 +116,7 @@ pub fn place<'py>(
     let p = poles(&poles_);
     check_forgotten_dt(&p, dt, dt_given)?;
     let opts = place_options(method, maxiter, rtol, alpha, dt.is_some())?;
-    let (a, b) = (mat(&a), mat(&b));
+    let (a, b) = (dmat(&a), dmat(&b));
     let design = py
         .detach(|| design_model(a, Some(b), None, dt).and_then(|m| luenberger::state_feedback(&m, &p, &opts)))
         .map_err(err)?;
@@ -129,8 +139,8 @@ fn observer_form(form: &str) -> PyResult<(ObserverForm, &'static str)> {
 #[allow(clippy::too_many_arguments)]
 pub fn observer_gain<'py>(
     py: Python<'py>,
-    a: Array2<'py>,
-    c: Array2<'py>,
+    a: In2<'py>,
+    c: In2<'py>,
     poles_: Poles<'py>,
     form: &str,
     dt: Option<f64>,
@@ -143,7 +153,7 @@ pub fn observer_gain<'py>(
     let (form, form_name) = observer_form(form)?;
     check_forgotten_dt(&p, dt, dt_given)?;
     let opts = place_options(method, maxiter, rtol, None, dt.is_some())?;
-    let (a, c) = (mat(&a), mat(&c));
+    let (a, c) = (dmat(&a), dmat(&c));
     let design = py
         .detach(|| {
             design_model(a, None, Some(c), dt).and_then(|m| luenberger::observer_gain(&m, &p, form, &opts))
@@ -158,9 +168,9 @@ pub fn observer_gain<'py>(
 #[allow(clippy::too_many_arguments)]
 pub fn reduced_observer_gain<'py>(
     py: Python<'py>,
-    a: Array2<'py>,
-    b: Array2<'py>,
-    c: Array2<'py>,
+    a: In2<'py>,
+    b: In2<'py>,
+    c: In2<'py>,
     poles_: Poles<'py>,
     dt: Option<f64>,
     dt_given: bool,
@@ -171,7 +181,7 @@ pub fn reduced_observer_gain<'py>(
     let p = poles(&poles_);
     check_forgotten_dt(&p, dt, dt_given)?;
     let opts = place_options(method, maxiter, rtol, None, dt.is_some())?;
-    let (a, b, c) = (mat(&a), mat(&b), mat(&c));
+    let (a, b, c) = (dmat(&a), dmat(&b), dmat(&c));
     let (design, form) = py
         .detach(|| {
             let model = design_model(a, Some(b), Some(c), dt)?;
@@ -201,9 +211,9 @@ pub fn faster_poles<'py>(
 /// options) on already converted matrices, over `reps` calls, timed inside Rust. The Python
 /// overhead of `luenberger.place` is its per-call time minus this, measured in the same process.
 #[pyfunction]
-pub fn _bench_place_rust(a: Array2<'_>, b: Array2<'_>, poles_: Poles<'_>, reps: usize) -> PyResult<f64> {
+pub fn _bench_place_rust(a: In2<'_>, b: In2<'_>, poles_: Poles<'_>, reps: usize) -> PyResult<f64> {
     let p = poles(&poles_);
-    let (a, b) = (mat(&a), mat(&b));
+    let (a, b) = (dmat(&a), dmat(&b));
     let opts = PlaceOptions::default();
     let reps = reps.max(1);
     let start = std::time::Instant::now();
