@@ -351,7 +351,7 @@ impl ModeReport {
             z.im,
             self.inner.sigma_min,
             self.verdict(),
-            self.inner.stable
+            if self.inner.stable { "True" } else { "False" }
         )
     }
 }

@@ -9,8 +9,6 @@ Matrix = npt.NDArray[np.float64]
 Vector = npt.NDArray[np.float64]
 ComplexVector = npt.NDArray[np.complex128]
 
-class _Unset: ...
-
 __version__: str
 __all__: list[str]
 
