@@ -185,3 +185,12 @@ def test_linearization_is_typed_and_feeds_c2d():
     sys = luenberger.c2d(lin, dt=1e-3)
     np.testing.assert_array_equal(sys.A, luenberger.c2d(lin.A, lin.B, lin.C, lin.D, dt=1e-3).A)
     assert luenberger.observability(lin).observable
+
+
+def test_byte_swapped_and_non_contiguous_arrays_are_accepted():
+    A = np.array([[0.0, 1.0], [0.0, 0.0]], dtype=">f8")
+    B = np.array([[0.0], [1.0]], dtype=">f8")
+    r = luenberger.place(A, B, np.array([-1, -2], dtype=">c16"))
+    np.testing.assert_allclose(r.gain, [[2.0, 3.0]], rtol=1e-12)
+    big = np.asfortranarray(np.arange(16.0).reshape(4, 4))[::2, ::2]
+    np.testing.assert_array_equal(luenberger.ctrb(big, [1.0, 0.0]), luenberger.ctrb(big.copy(), [1.0, 0.0]))

@@ -212,6 +212,8 @@ def _model_dt(sys, dt, function: str):
 
 def _system(x):
     """``x`` as a StateSpace when it is a model object (StateSpace or Linearization), else None."""
+    if type(x) is np.ndarray:  # the common case, kept cheap
+        return None
     if isinstance(x, StateSpace):
         return x
     if isinstance(x, Linearization):

@@ -15,10 +15,15 @@ import numpy as np
 
 from ._core import LuenbergerError
 
+# numpy's native-byte-order descriptors are singletons: an identity test is the cheap exact check
+# (a byte-swapped float64 array fails it and takes the converting path).
+_FLOAT64 = np.dtype(np.float64)
+_COMPLEX128 = np.dtype(np.complex128)
+
 
 def matrix(x, name: str, vector_as: str = "row") -> np.ndarray:
     """``x`` as a 2-D float64 array; a 1-D input becomes a ``row`` or a ``column``."""
-    if type(x) is np.ndarray and x.ndim == 2 and x.dtype == np.float64:
+    if type(x) is np.ndarray and x.ndim == 2 and x.dtype is _FLOAT64:
         return x  # already what the core takes; the common case, kept cheap
     if x is None:
         raise LuenbergerError(f"matrix {name} is missing")
@@ -60,7 +65,7 @@ def vector(x, name: str) -> np.ndarray:
 
 def poles(p, name: str = "poles") -> np.ndarray:
     """Poles as a 1-D complex128 array; a 1xN row or Nx1 column is accepted."""
-    if type(p) is np.ndarray and p.ndim == 1 and p.dtype == np.complex128:
+    if type(p) is np.ndarray and p.ndim == 1 and p.dtype is _COMPLEX128:
         return p  # the common case, kept cheap
     if p is None:
         raise LuenbergerError(f"{name} are missing")
