@@ -5,6 +5,7 @@ use crate::design::{dmat as mat, In2 as Array2};
 use crate::results::{ControllabilityReport, ObservabilityReport};
 use crate::{err, to_py, LuenbergerError, Out2};
 use luenberger::discretize::{discretize, Method};
+// Layout-dependent path (issue #11): `luenberger::analysis::{self as observability, AnalysisOptions}` after the move.
 use luenberger::observability::{self, AnalysisOptions};
 use luenberger::{ContinuousStateSpace, DMatrix, DiscreteStateSpace};
 use numpy::PyUntypedArrayMethods;

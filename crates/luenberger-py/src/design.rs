@@ -4,9 +4,11 @@
 
 use crate::results::{complex_array, PlacementResult, ReducedObserverResult};
 use crate::{err, LuenbergerError};
-use luenberger::pole_placement::{PartialPlacement, PlaceOptions, TimeDomain};
+// Layout-dependent paths (issue #11): `luenberger::design::{...}` after the move to stage folders.
+use luenberger::pole_placement::{PartialPlacement, PlaceOptions};
+use luenberger::reduced_order::reduced_order_observer;
 use luenberger::{
-    reduced_order, Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm,
+    Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm, TimeDomain,
 };
 use numpy::{Complex64, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -185,7 +187,7 @@ pub fn reduced_observer_gain<'py>(
     let (design, form) = py
         .detach(|| {
             let model = design_model(a, Some(b), Some(c), dt)?;
-            let design = reduced_order::reduced_order_observer(&model, &p, &opts)?;
+            let design = reduced_order_observer(&model, &p, &opts)?;
             let form = design.gopinath_form()?;
             Ok::<_, luenberger::Error>((design, form))
         })

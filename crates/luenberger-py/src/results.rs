@@ -3,7 +3,10 @@
 //! `Complex<f64>` (Python `complex`, or a complex128 array for a list), not because of a list of
 //! names. The stubs in `python/luenberger/__init__.pyi` document every field.
 
+// Layout-dependent paths (issue #11): `luenberger::analysis::{...}` and `luenberger::design::GopinathForm`
+// after the move to stage folders.
 use luenberger::observability::{ModeReport as RustMode, ModeVerdict, PairReport, RankReport as RustRank};
+use luenberger::reduced_order::GopinathForm;
 use luenberger::{Complex, DMatrix, PlacementMethod, PlacementReport, TimeDomain};
 use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyAttributeError, PyTypeError};
@@ -191,12 +194,7 @@ pub struct ReducedObserverResult {
 }
 
 impl ReducedObserverResult {
-    pub(crate) fn new(
-        py: Python<'_>,
-        form: &luenberger::reduced_order::GopinathForm,
-        report: PlacementReport,
-        dt: Option<f64>,
-    ) -> Self {
+    pub(crate) fn new(py: Python<'_>, form: &GopinathForm, report: PlacementReport, dt: Option<f64>) -> Self {
         ReducedObserverResult {
             gain: crate::to_py(py, &form.g).unbind(),
             f: crate::to_py(py, &form.f).unbind(),
