@@ -71,13 +71,10 @@ pub struct DesignFile {
     pub model: ModelSpec,
     /// Optional discretization settings.
     pub discretize: Option<DiscretizeSpec>,
-    /// Observer section, read by the `design` subcommands.
-    // Read by the design subcommands added next to `analyze`/`discretize`.
-    #[allow(dead_code)]
-    pub observer: Option<toml::Value>,
-    /// Controller section, read by the `design` subcommands.
-    #[allow(dead_code)]
-    pub controller: Option<toml::Value>,
+    /// The `[observer]` section, read by `design`.
+    pub observer: Option<ObserverSpec>,
+    /// The `[controller]` section, read by `design`.
+    pub controller: Option<ControllerSpec>,
     /// Where the file was read from.
     pub source: PathBuf,
     /// The file's text, for locating fields in later errors.
@@ -96,9 +93,98 @@ struct Typed<S> {
     #[serde(default)]
     discretize: Option<DiscretizeSpec>,
     #[serde(default)]
-    observer: Option<toml::Value>,
+    observer: Option<ObserverSpec>,
     #[serde(default)]
-    controller: Option<toml::Value>,
+    controller: Option<ControllerSpec>,
+}
+
+/// The `[controller]` section (see `commands/design.rs` for its meaning). Typed here, so that every
+/// error in it carries its line and column like the `[model]` section's.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// Requested closed-loop poles.
+    pub poles: Vec<PoleValue>,
+    /// Placement method name.
+    #[serde(default)]
+    pub method: Option<String>,
+    /// `"continuous"` or `"discrete"`: the domain the poles are given in.
+    #[serde(default)]
+    pub poles_domain: Option<String>,
+}
+
+/// The `[observer]` section (see `commands/design.rs`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObserverSpec {
+    /// Explicit error-dynamics poles.
+    #[serde(default)]
+    pub poles: Option<Vec<PoleValue>>,
+    /// Observer poles this many times faster than the controller's.
+    #[serde(default)]
+    pub speed_factor: Option<f64>,
+    /// All poles at zero (discrete only).
+    #[serde(default)]
+    pub deadbeat: Option<bool>,
+    /// `"predictor"` or `"current"`.
+    #[serde(default)]
+    pub form: Option<String>,
+    /// Placement method name.
+    #[serde(default)]
+    pub method: Option<String>,
+    /// `"continuous"` or `"discrete"`: the domain the poles are given in.
+    #[serde(default)]
+    pub poles_domain: Option<String>,
+}
+
+/// One pole in a design file: a real number, a string like `"-2+1j"`, or a pair `[re, im]`.
+/// Non-finite values are refused while parsing, so the error carries the pole's line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoleValue(pub luenberger::Complex<f64>);
+
+impl<'de> Deserialize<'de> for PoleValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        fn finite<E: serde::de::Error>(re: f64, im: f64) -> Result<PoleValue, E> {
+            if re.is_finite() && im.is_finite() {
+                Ok(PoleValue(luenberger::Complex::new(re, im)))
+            } else {
+                Err(E::custom(format!("a pole must be finite, got {re} + {im}j")))
+            }
+        }
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = PoleValue;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a pole: a number, a string like \"-2+1j\", or a pair [re, im]")
+            }
+            fn visit_f64<E: serde::de::Error>(self, x: f64) -> Result<PoleValue, E> {
+                finite(x, 0.0)
+            }
+            fn visit_i64<E: serde::de::Error>(self, x: i64) -> Result<PoleValue, E> {
+                finite(x as f64, 0.0)
+            }
+            fn visit_u64<E: serde::de::Error>(self, x: u64) -> Result<PoleValue, E> {
+                finite(x as f64, 0.0)
+            }
+            fn visit_str<E: serde::de::Error>(self, t: &str) -> Result<PoleValue, E> {
+                crate::commands::design::parse_complex(t).map(PoleValue).ok_or_else(|| {
+                    E::custom(format!("cannot read \"{t}\" as a finite number like \"-2+1j\""))
+                })
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<PoleValue, A::Error> {
+                use serde::de::Error as _;
+                let re: f64 =
+                    seq.next_element()?.ok_or_else(|| A::Error::custom("a pair must be [re, im]"))?;
+                let im: f64 =
+                    seq.next_element()?.ok_or_else(|| A::Error::custom("a pair must be [re, im]"))?;
+                if seq.next_element::<f64>()?.is_some() {
+                    return Err(A::Error::custom("a pair must be [re, im], with two numbers"));
+                }
+                finite(re, im)
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 /// Only `model.kind`, read first to pick the section's type.
@@ -288,14 +374,35 @@ pub struct DiscretizeSpec {
 /// A [`FileError`] naming the file, line and field for unreadable files, syntax errors, missing
 /// or unknown fields and wrong value types.
 pub fn load(path: &Path) -> Result<DesignFile, FileError> {
-    let text = std::fs::read_to_string(path).map_err(|e| FileError {
+    let text = read_limited(path, MAX_FILE_BYTES)?;
+    parse(path, &text)
+}
+
+/// Largest design file (and URDF, through the CLI) read: 16 MiB. A design file is a few hundred
+/// bytes and the largest robot description in common use a few megabytes; the limit keeps
+/// `luenberger design /dev/zero` from growing without bound.
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Reads at most `limit` bytes of UTF-8 text; a longer input is an error that says so.
+///
+/// # Errors
+/// A [`FileError`] for an unreadable file, a file above the limit, or text that is not UTF-8.
+pub fn read_limited(path: &Path, limit: u64) -> Result<String, FileError> {
+    use std::io::Read as _;
+    let fail = |message: String| FileError {
         path: path.to_path_buf(),
         line: None,
         column: None,
         field: None,
-        message: format!("cannot read the file: {e}"),
-    })?;
-    parse(path, &text)
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot read the file: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(|e| fail(format!("cannot read the file: {e}")))?;
+    if bytes.len() as u64 > limit {
+        return Err(fail(format!("the file is larger than the limit of {limit} bytes")));
+    }
+    String::from_utf8(bytes).map_err(|e| fail(format!("the file is not UTF-8 text: {e}")))
 }
 
 /// Parses design-file text; `path` is used for messages and to pick JSON (`.json`) or TOML.
@@ -362,8 +469,33 @@ fn decode<T: serde::de::DeserializeOwned>(path: &Path, text: &str, is_json: bool
             }
         }
     };
-    let field = backticked(&message).or_else(|| line.and_then(|l| key_on_line(text, l, is_json)));
+    // Only "unknown/missing/duplicate field `x`" name a field in backticks; in "invalid type:
+    // floating point `0.0`" or "expected `]`" the backticks hold a value or a token.
+    let named = ["unknown field `", "missing field `", "duplicate field `", "duplicate key `"]
+        .iter()
+        .find_map(|p| message.find(p).map(|i| &message[i + p.len() - 1..]))
+        .and_then(backticked);
+    let field = match named {
+        Some(key) => Some(match line.and_then(|l| section_at_line(text, l, is_json)) {
+            Some(s) if !s.is_empty() && !key.contains('.') => format!("{s}.{key}"),
+            _ => key,
+        }),
+        None => line.and_then(|l| key_on_line(text, l, is_json)),
+    };
     Err(FileError { path: path.to_path_buf(), line, column, field, message })
+}
+
+/// The TOML section (`[name]` header) that line `line` (1-based) belongs to; `None` for JSON.
+fn section_at_line(text: &str, line: usize, is_json: bool) -> Option<String> {
+    if is_json {
+        return None;
+    }
+    text.lines()
+        .take(line)
+        .filter_map(|l| {
+            l.trim().strip_prefix('[').map(|r| r.split(']').next().unwrap_or("").trim().to_string())
+        })
+        .last()
 }
 
 /// `section.key` of the assignment on 1-based line `line` (TOML), or the quoted key (JSON).
@@ -376,12 +508,8 @@ fn key_on_line(text: &str, line: usize, is_json: bool) -> Option<String> {
     if key.is_empty() || key.starts_with('[') || !raw.contains('=') {
         return None;
     }
-    let section = text
-        .lines()
-        .take(line)
-        .filter_map(|l| l.trim().strip_prefix('[').map(|r| r.trim_end_matches(']').trim().to_string()))
-        .last();
-    Some(match section {
+    let key = key.trim_matches('"');
+    Some(match section_at_line(text, line, false) {
         Some(s) => format!("{s}.{key}"),
         None => key.to_string(),
     })
@@ -523,6 +651,17 @@ impl DesignFile {
                 let ts = m.ts.ok_or_else(|| {
                     self.error("model", "ts", "a discrete model needs its sample time `ts`")
                 })?;
+                if let Some(spec) = &self.discretize {
+                    // Settings that would be dropped are a conflict, not a default.
+                    return Err(self.error(
+                        "discretize",
+                        "ts",
+                        format!(
+                            "the model is already discrete (model.ts = {ts}); a [discretize] section (ts = {}) conflicts with it: remove one of them",
+                            spec.ts
+                        ),
+                    ));
+                }
                 DiscreteStateSpace::new(a, b, c, d, ts).map(Model::Discrete).map_err(|e| self.model_error(e))
             }
             other => Err(self.error(
@@ -734,7 +873,8 @@ fn locate(text: &str, section: &str, key: &str) -> Option<usize> {
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if let Some(rest) = line.strip_prefix('[') {
-            current = rest.trim_end_matches(']').trim().to_string();
+            // `[observer]  # comment`: the header ends at the first `]`.
+            current = rest.split(']').next().unwrap_or("").trim().to_string();
             continue;
         }
         if current == section || (section.is_empty() && current.is_empty()) {
@@ -745,6 +885,14 @@ fn locate(text: &str, section: &str, key: &str) -> Option<usize> {
             }
         }
     }
+    // JSON (or a quoted TOML key): the key inside its section's object, not its first occurrence
+    // anywhere in the file.
     let quoted = format!("\"{key}\"");
-    text.lines().position(|l| l.contains(&quoted)).map(|i| i + 1)
+    let start = if section.is_empty() {
+        0
+    } else {
+        let header = format!("\"{section}\"");
+        text.lines().position(|l| l.contains(&header)).unwrap_or(0)
+    };
+    text.lines().enumerate().skip(start).find(|(_, l)| l.contains(&quoted)).map(|(i, _)| i + 1)
 }

@@ -4,6 +4,24 @@
 //! file, line and field), 1 when a computation fails on a valid file.
 #![deny(missing_docs)]
 
+// Standard output goes through `output` (write errors and closed pipes are handled, see there).
+// These two definitions shadow the std macros in every module declared below them.
+macro_rules! println {
+    () => {
+        $crate::output::push(format_args!("\n"))
+    };
+    ($($arg:tt)*) => {
+        $crate::output::push(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+macro_rules! print {
+    ($($arg:tt)*) => {
+        $crate::output::push(format_args!($($arg)*))
+    };
+}
+
+mod output;
+
 mod commands;
 mod design_file;
 mod report;
@@ -66,6 +84,17 @@ fn main() -> ExitCode {
         Command::Design(args) => commands::design::run(args),
         Command::Linearize(args) => commands::linearize::run(args),
     };
+    match output::finish() {
+        Ok(()) => {}
+        // The reader went away (`| head`): nothing more to say, and no one to say it to.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            return if result.is_ok() { ExitCode::SUCCESS } else { ExitCode::from(1) };
+        }
+        Err(e) => {
+            eprintln!("error: cannot write the output: {e}");
+            return ExitCode::from(1);
+        }
+    }
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::File(e)) => {

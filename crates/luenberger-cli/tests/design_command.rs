@@ -85,15 +85,21 @@ fn rejected_design_files_name_the_field() {
 }
 
 #[test]
-fn computation_errors_exit_with_status_1() {
-    // Three poles for a two-state model.
+fn pole_errors_are_file_errors_and_computation_errors_exit_with_status_1() {
+    // Three poles for a two-state model, or an unpaired complex pole: the file is wrong (issue 15
+    // item 9), status 2 with the field.
     let p = write("count.toml", &format!("{MODEL}[observer]\npoles = [0.5, 0.6, 0.7]\n"));
     let (code, _, err) = run(&["design", p.to_str().unwrap()]);
-    assert_eq!(code, 1, "{err}");
-    assert!(err.contains("poles"), "{err}");
-    // A complex pole without its conjugate.
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains(":8: field `observer.poles`"), "{err}");
     let p = write("unpaired.toml", &format!("{MODEL}[observer]\npoles = [\"0.5+0.1j\", 0.6]\n"));
     let (code, _, err) = run(&["design", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("conjugate") && err.contains("observer.poles"), "{err}");
+    // A valid file whose pair has a mode the output cannot see: the computation refuses (status 1).
+    let text = "[model]\nkind = \"matrices\"\nA = [[-1.0, 0.0], [0.0, -2.0]]\nB = [[1.0], [1.0]]\nC = [[1.0, 0.0]]\n[observer]\npoles = [-3.0, -4.0]\n";
+    let p = write("unobservable.toml", text);
+    let (code, _, err) = run(&["design", p.to_str().unwrap()]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("conjugate"), "{err}");
+    assert!(err.contains("unobservable"), "{err}");
 }

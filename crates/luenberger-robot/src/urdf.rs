@@ -38,14 +38,26 @@ impl Default for ModelOptions {
     }
 }
 
+/// Largest URDF file [`load_urdf_file`] reads: 64 MiB (the largest robot descriptions in common
+/// use are a few megabytes). A longer input, such as `/dev/zero`, is an error, not an unbounded read.
+pub const MAX_URDF_BYTES: u64 = 64 * 1024 * 1024;
+
 /// Reads and loads a URDF file. See [`load_urdf`].
 ///
 /// # Errors
-/// [`RobotError::Io`] when the file cannot be read, then as [`load_urdf`].
+/// [`RobotError::Io`] when the file cannot be read, is larger than [`MAX_URDF_BYTES`] or is not
+/// UTF-8, then as [`load_urdf`].
 pub fn load_urdf_file(path: impl AsRef<Path>, options: &ModelOptions) -> Result<Model> {
+    use std::io::Read as _;
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| RobotError::Io { path: path.display().to_string(), reason: e.to_string() })?;
+    let io = |reason: String| RobotError::Io { path: path.display().to_string(), reason };
+    let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_URDF_BYTES + 1).read_to_end(&mut bytes).map_err(|e| io(e.to_string()))?;
+    if bytes.len() as u64 > MAX_URDF_BYTES {
+        return Err(io(format!("the file is larger than the limit of {MAX_URDF_BYTES} bytes")));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| io(format!("not UTF-8 text: {e}")))?;
     load_urdf(&text, options)
 }
 

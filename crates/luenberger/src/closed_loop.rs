@@ -155,7 +155,7 @@ pub fn separation(
             multiplicity[i] = requested.iter().filter(|&&q| q == requested[j]).count();
         }
     }
-    let norm2 = linalg::singular_values(&m).into_iter().fold(0.0, f64::max);
+    let norm2 = linalg::singular_values(&m)?.into_iter().fold(0.0, f64::max);
     // 2n·eps·‖M‖₂, the backward error of the eigenvalue computation on the 2n × 2n loop matrix.
     let perturbation = (2 * n) as f64 * f64::EPSILON * norm2;
     let allowed: Vec<f64> = expected

@@ -274,7 +274,10 @@ fn gbt(
         return Ok((&ident + a * t, b * t, c.clone(), d.clone()));
     }
     let ima = &ident - a * (alpha * t);
-    let singular = || Error::Singular { what: "I - alpha*T*A (implicit discretization)", rcond: 0.0 };
+    let singular = || Error::Singular {
+        what: "I - alpha*T*A (implicit discretization)",
+        rcond: crate::linalg::rcond(&ima),
+    };
     let lu = ima.clone().lu();
     let ad = lu.solve(&(&ident + a * ((1.0 - alpha) * t))).ok_or_else(singular)?;
     let bd = lu.solve(&(b * t)).ok_or_else(singular)?;

@@ -181,6 +181,27 @@ pub enum Error {
         /// What was being computed.
         what: &'static str,
     },
+    /// An intermediate result inside a decomposition is NaN or infinite although the inputs were
+    /// finite: the problem's scale overflows `f64` somewhere (e.g. powers of a huge `A`). Not the
+    /// user's invalid argument, and never a panic or a hang.
+    #[error("an intermediate result of {stage} is not finite (NaN or beyond the range of f64); the problem's scale is out of range")]
+    NonFiniteIntermediate {
+        /// The computation that met the non-finite value.
+        stage: &'static str,
+    },
+    /// An input or an intermediate array exceeds a documented size limit (see `docs/reliability.md`);
+    /// refused before allocating.
+    #[error("{what} would need {size} {unit}, above the limit of {limit}")]
+    TooLarge {
+        /// What would be formed or read.
+        what: &'static str,
+        /// The size asked for.
+        size: u128,
+        /// The limit.
+        limit: u128,
+        /// The unit of `size` and `limit` (e.g. `"matrix entries"`, `"states"`).
+        unit: &'static str,
+    },
     /// The no_std runtime refused the deployed data (see `deploy`).
     #[error("runtime construction failed: {0}")]
     Runtime(luenberger_runtime::RuntimeError),

@@ -126,9 +126,9 @@ fn quasi_triangular(t: &DMatrix<f64>, q: &DMatrix<f64>, discrete: bool) -> Resul
     let n = t.nrows();
     let mut y = DMatrix::<f64>::zeros(n, n);
     let ident = DMatrix::<f64>::identity(n, n);
-    let singular = || Error::Singular {
+    let singular = |m: &DMatrix<f64>| Error::Singular {
         what: "Lyapunov block system (eigenvalues of A too close to the stability boundary)",
-        rcond: 0.0,
+        rcond: crate::linalg::rcond(m),
     };
     let mut j = n;
     // Each pass consumes one or two columns, so at most n passes.
@@ -154,7 +154,7 @@ fn quasi_triangular(t: &DMatrix<f64>, q: &DMatrix<f64>, discrete: bool) -> Resul
         if size == 1 {
             let tjj = t[(j0, j0)];
             let m = if discrete { t * tjj - &ident } else { t + &ident * tjj };
-            let sol = m.lu().solve(&rhs).ok_or_else(singular)?;
+            let sol = m.clone().lu().solve(&rhs).ok_or_else(|| singular(&m))?;
             y.set_column(j0, &sol.column(0));
         } else {
             // Coupled 2n system for the two columns of the block.
@@ -181,7 +181,7 @@ fn quasi_triangular(t: &DMatrix<f64>, q: &DMatrix<f64>, discrete: bool) -> Resul
             let mut stacked = nalgebra::DVector::<f64>::zeros(2 * n);
             stacked.rows_mut(0, n).copy_from(&rhs.column(0));
             stacked.rows_mut(n, n).copy_from(&rhs.column(1));
-            let sol = m.lu().solve(&stacked).ok_or_else(singular)?;
+            let sol = m.clone().lu().solve(&stacked).ok_or_else(|| singular(&m))?;
             y.set_column(j0, &sol.rows(0, n));
             y.set_column(j0 + 1, &sol.rows(n, n));
         }

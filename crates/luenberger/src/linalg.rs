@@ -1,8 +1,52 @@
 //! Small dense kernels shared by the algorithms: eigenvalues with a bounded iteration, singular
 //! values, the machine epsilon. Anything here is a thin, checked layer over nalgebra.
+//!
+//! # The decomposition guard
+//! Every SVD and Schur decomposition of the crate goes through [`svd`], [`real_schur`],
+//! [`complex_schur`] or the functions built on them. The guard
+//! * refuses non-finite input with [`Error::NonFiniteIntermediate`] (user input is checked at the
+//!   door, so a NaN or inf here is an overflow inside the computation): nalgebra's SVD panics on
+//!   NaN and may iterate forever on inf;
+//! * bounds every iteration ([`schur_iteration_bound`]) and reports hitting the bound as
+//!   [`Error::NoConvergence`];
+//! * scales by a power of two (exact) when the largest entry lies outside
+//!   `[2^-SAFE_EXPONENT, 2^SAFE_EXPONENT]`, so that the squares nalgebra forms internally neither
+//!   overflow nor underflow; the results are scaled back exactly.
 
 use crate::error::{Error, Result};
-use nalgebra::{Complex, DMatrix, Schur};
+use nalgebra::{Complex, ComplexField, DMatrix, Schur, SVD};
+
+/// Entries of magnitude within `[2^-SAFE_EXPONENT, 2^SAFE_EXPONENT]` are decomposed as they are;
+/// beyond, the matrix is first scaled by a power of two. `2^300 ≈ 2e90`: the squares of such
+/// entries (`2^600`) and sums of many of them stay far inside the range of `f64` (`2^1024`).
+pub const SAFE_EXPONENT: i32 = 300;
+
+/// The power of two `s` by which a matrix with largest entry magnitude `max_abs` is multiplied
+/// before a decomposition: 1 inside the safe band (and for a zero matrix), otherwise `2^-e` with
+/// `e = ⌊log₂ max_abs⌋` (clamped so that `s` itself is a normal number).
+pub fn decomposition_scale(max_abs: f64) -> f64 {
+    if max_abs == 0.0 || !max_abs.is_finite() {
+        return 1.0;
+    }
+    let e = max_abs.log2().floor() as i32;
+    if (-SAFE_EXPONENT..=SAFE_EXPONENT).contains(&e) {
+        return 1.0;
+    }
+    2f64.powi(-e.clamp(-1000, 1000))
+}
+
+/// Fails with [`Error::NonFiniteIntermediate`] unless every entry is finite; returns the largest
+/// entry magnitude.
+fn finite_max_abs<T: ComplexField<RealField = f64>>(stage: &'static str, m: &DMatrix<T>) -> Result<f64> {
+    let mut max_abs = 0.0_f64;
+    for x in m.iter() {
+        if !x.clone().is_finite() {
+            return Err(Error::NonFiniteIntermediate { stage });
+        }
+        max_abs = max_abs.max(x.clone().abs());
+    }
+    Ok(max_abs)
+}
 
 /// Iteration bound handed to nalgebra's QR iteration. nalgebra's own `Schur::new` iterates without a
 /// bound; we never do. 100 sweeps per eigenvalue is far beyond what a convergent problem needs.
@@ -10,41 +54,155 @@ pub fn schur_iteration_bound(n: usize) -> usize {
     100 * n.max(1)
 }
 
+/// The guarded singular value decomposition (real or complex): finite input, bounded iteration,
+/// power-of-two scaling outside the safe band (see the module docs). `stage` names the
+/// computation in errors. Singular values are unordered, as nalgebra returns them.
+///
+/// # Errors
+/// [`Error::NonFiniteIntermediate`] for a NaN or infinite entry; [`Error::NoConvergence`] when the
+/// iteration hits its bound or a requested factor is missing.
+pub fn svd<T: ComplexField<RealField = f64>>(
+    stage: &'static str,
+    m: DMatrix<T>,
+    compute_u: bool,
+    compute_v: bool,
+) -> Result<SVD<T, nalgebra::Dyn, nalgebra::Dyn>> {
+    let max_abs = finite_max_abs(stage, &m)?;
+    let s = decomposition_scale(max_abs);
+    let bound = schur_iteration_bound(m.nrows().max(m.ncols()));
+    let fail = Error::NoConvergence { algorithm: stage, iterations: bound };
+    let work = if s == 1.0 { m } else { m * T::from_real(s) };
+    let mut svd = SVD::try_new(work, compute_u, compute_v, f64::EPSILON, bound).ok_or(fail.clone())?;
+    if (compute_u && svd.u.is_none()) || (compute_v && svd.v_t.is_none()) {
+        return Err(fail);
+    }
+    if s != 1.0 {
+        svd.singular_values /= s;
+    }
+    if svd.singular_values.iter().any(|x| !x.is_finite()) {
+        return Err(Error::NonFiniteIntermediate { stage });
+    }
+    Ok(svd)
+}
+
 /// Real Schur decomposition `A = Q T Qᵀ` with a bounded iteration; returns `(Q, T)`.
 ///
 /// # Errors
-/// [`Error::NoConvergence`] if the QR iteration hits its bound.
+/// [`Error::NoConvergence`] if the QR iteration hits its bound; [`Error::NonFiniteIntermediate`]
+/// for a non-finite entry.
 pub fn real_schur(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    guarded_schur("real Schur decomposition (QR iteration)", a)
+}
+
+/// `(Q, T)` of a complex Schur decomposition.
+pub type ComplexSchur = (DMatrix<Complex<f64>>, DMatrix<Complex<f64>>);
+
+/// Complex Schur decomposition `A = Q T Qᴴ` with the same guard as [`real_schur`].
+///
+/// # Errors
+/// As [`real_schur`].
+pub fn complex_schur(a: &DMatrix<Complex<f64>>) -> Result<ComplexSchur> {
+    guarded_schur("complex Schur decomposition", a)
+}
+
+fn guarded_schur<T: ComplexField<RealField = f64>>(
+    stage: &'static str,
+    a: &DMatrix<T>,
+) -> Result<(DMatrix<T>, DMatrix<T>)> {
+    let max_abs = finite_max_abs(stage, a)?;
+    let s = decomposition_scale(max_abs);
     let bound = schur_iteration_bound(a.nrows());
-    Schur::try_new(a.clone(), f64::EPSILON, bound).map(Schur::unpack).ok_or(Error::NoConvergence {
-        algorithm: "real Schur decomposition (QR iteration)",
-        iterations: bound,
-    })
+    let work = if s == 1.0 { a.clone() } else { a * T::from_real(s) };
+    let (q, t) = Schur::try_new(work, f64::EPSILON, bound)
+        .map(Schur::unpack)
+        .ok_or(Error::NoConvergence { algorithm: stage, iterations: bound })?;
+    let t = if s == 1.0 { t } else { t * T::from_real(1.0 / s) };
+    finite_max_abs(stage, &t)?;
+    Ok((q, t))
 }
 
 /// All eigenvalues of a square real matrix, complex pairs as conjugates, in the order they appear on
 /// the diagonal of the real Schur form.
 ///
 /// # Errors
-/// [`Error::NoConvergence`] if the QR iteration hits its bound.
+/// [`Error::NoConvergence`] if the QR iteration hits its bound; [`Error::NonFiniteIntermediate`]
+/// for a non-finite entry.
 pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
     if a.nrows() == 0 {
         return Ok(Vec::new());
     }
+    let stage = "eigenvalues (QR iteration)";
+    let max_abs = finite_max_abs(stage, a)?;
+    let s = decomposition_scale(max_abs);
     let bound = schur_iteration_bound(a.nrows());
-    let schur = Schur::try_new(a.clone(), f64::EPSILON, bound)
-        .ok_or(Error::NoConvergence { algorithm: "eigenvalues (QR iteration)", iterations: bound })?;
-    Ok(schur.complex_eigenvalues().iter().copied().collect())
+    let work = if s == 1.0 { a.clone() } else { a * s };
+    let schur = Schur::try_new(work, f64::EPSILON, bound)
+        .ok_or(Error::NoConvergence { algorithm: stage, iterations: bound })?;
+    let ev: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().map(|z| z / s).collect();
+    if ev.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        return Err(Error::NonFiniteIntermediate { stage });
+    }
+    Ok(ev)
 }
 
-/// Singular values in descending order (nalgebra returns them unordered).
-pub fn singular_values(a: &DMatrix<f64>) -> Vec<f64> {
+/// Singular values in descending order (nalgebra returns them unordered), through the guard.
+///
+/// # Errors
+/// As [`svd`].
+pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>> {
     if a.nrows() == 0 || a.ncols() == 0 {
-        return Vec::new();
+        return Ok(Vec::new());
     }
-    let mut s: Vec<f64> = a.singular_values().iter().copied().collect();
+    let mut s: Vec<f64> =
+        svd("singular values", a.clone(), false, false)?.singular_values.iter().copied().collect();
     s.sort_by(|x, y| y.total_cmp(x));
-    s
+    Ok(s)
+}
+
+/// Singular values (descending) of a complex matrix, through the guard.
+///
+/// # Errors
+/// As [`svd`].
+pub fn singular_values_complex(a: &DMatrix<Complex<f64>>) -> Result<Vec<f64>> {
+    if a.nrows() == 0 || a.ncols() == 0 {
+        return Ok(Vec::new());
+    }
+    let mut s: Vec<f64> =
+        svd("singular values", a.clone(), false, false)?.singular_values.iter().copied().collect();
+    s.sort_by(|x, y| y.total_cmp(x));
+    Ok(s)
+}
+
+/// Frobenius norm of the entries, without overflow or underflow: computed directly inside the
+/// safe band of [`decomposition_scale`], otherwise on entries scaled by a power of two (so
+/// `‖1e155·ones(2, 2)‖_F = 2e155`, not inf). Non-finite entries give a non-finite norm.
+pub fn frobenius<'a>(entries: impl Iterator<Item = &'a f64> + Clone) -> f64 {
+    let max_abs = entries.clone().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if !max_abs.is_finite() {
+        return max_abs;
+    }
+    let s = decomposition_scale(max_abs);
+    if s == 1.0 {
+        entries.map(|x| x * x).sum::<f64>().sqrt()
+    } else {
+        entries.map(|x| (x * s) * (x * s)).sum::<f64>().sqrt() / s
+    }
+}
+
+/// Reciprocal condition estimate `σ_min / σ_max` of a matrix, for [`Error::Singular`]: 0 for an
+/// exactly singular (or zero, or empty) matrix, and also 0 when the estimate itself cannot be
+/// computed (a non-finite entry, an SVD that does not converge): the matrix is then unusable anyway.
+pub fn rcond(m: &DMatrix<f64>) -> f64 {
+    if m.nrows() != m.ncols() {
+        return 0.0;
+    }
+    match singular_values(m) {
+        Ok(s) => match (s.first(), s.last()) {
+            (Some(&hi), Some(&lo)) if hi > 0.0 && s.len() == m.nrows() => lo / hi,
+            _ => 0.0,
+        },
+        Err(_) => 0.0,
+    }
 }
 
 /// The default relative rank tolerance `max(rows, cols) · eps · σ_max`, as MATLAB's `rank` and numpy's
@@ -59,7 +217,10 @@ pub fn default_rank_tolerance(rows: usize, cols: usize, sigma_max: f64) -> f64 {
 /// controllability form `[A − λI, B]`, pass `(Aᵀ, Bᵀ)`: the singular values of a matrix and its
 /// transpose agree. Returned without any scaling; callers compare it against a tolerance that
 /// they state.
-pub fn pbh_sigma_min(a: &DMatrix<f64>, c: &DMatrix<f64>, lambda: Complex<f64>) -> f64 {
+///
+/// # Errors
+/// As [`svd`] (a non-finite `λ` or entry, an iteration bound).
+pub fn pbh_sigma_min(a: &DMatrix<f64>, c: &DMatrix<f64>, lambda: Complex<f64>) -> Result<f64> {
     let n = a.nrows();
     let p = c.nrows();
     let m = DMatrix::<Complex<f64>>::from_fn(n + p, n, |i, j| {
@@ -70,7 +231,11 @@ pub fn pbh_sigma_min(a: &DMatrix<f64>, c: &DMatrix<f64>, lambda: Complex<f64>) -
             Complex::new(c[(i - n, j)], 0.0)
         }
     });
-    m.singular_values().iter().copied().fold(f64::INFINITY, f64::min)
+    Ok(svd("PBH singular values", m, false, false)?
+        .singular_values
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min))
 }
 
 /// Eigenvalues of a square real matrix without the Schur vectors: Householder reduction to
@@ -100,6 +265,10 @@ pub fn eigenvalues_with_hints(a: &DMatrix<f64>, hints: &[Complex<f64>]) -> Resul
     let n = a.nrows();
     if n == 0 {
         return Ok(Vec::new());
+    }
+    // Outside the safe band the guarded Schur path scales; this fast path does not.
+    if decomposition_scale(finite_max_abs("eigenvalues (Hessenberg QR)", a)?) != 1.0 {
+        return eigenvalues(a);
     }
     let hm = nalgebra::linalg::Hessenberg::new(a.clone()).h();
     // Row-major copy: the double steps sweep rows.
@@ -363,7 +532,7 @@ mod tests {
     #[test]
     fn singular_values_are_sorted_descending() {
         let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 3.0]);
-        assert_eq!(singular_values(&a), vec![3.0, 1.0]);
+        assert_eq!(singular_values(&a).unwrap(), vec![3.0, 1.0]);
     }
 
     #[test]
@@ -371,8 +540,8 @@ mod tests {
         // x2 never reaches y: the mode at -2 is unobservable, the one at -1 is not.
         let a = DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, -2.0]);
         let c = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
-        assert!(pbh_sigma_min(&a, &c, Complex::new(-2.0, 0.0)) < 1e-15);
-        assert!(pbh_sigma_min(&a, &c, Complex::new(-1.0, 0.0)) > 0.5);
+        assert!(pbh_sigma_min(&a, &c, Complex::new(-2.0, 0.0)).unwrap() < 1e-15);
+        assert!(pbh_sigma_min(&a, &c, Complex::new(-1.0, 0.0)).unwrap() > 0.5);
     }
 
     /// Greedy matching of two eigenvalue lists; the largest distance.

@@ -32,7 +32,7 @@ use crate::error::{Error, Result};
 use crate::linalg;
 use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
 use crate::validate;
-use nalgebra::{Complex, DMatrix, SVD};
+use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 
 pub use crate::domain::TimeDomain;
@@ -143,17 +143,41 @@ pub struct RankReport {
     pub full_rank: bool,
 }
 
+/// Largest number of entries a Kalman matrix formed by [`ctrb`] or [`obsv`] may have: `2^24`
+/// (16.8 million entries, 134 MB). Beyond it they return [`Error::TooLarge`] before allocating.
+/// The analyses ([`observability`], [`controllability`]) never form the full matrix: they compress
+/// it block by block to at most `2n + p` rows.
+pub const MAX_KALMAN_ENTRIES: usize = 1 << 24;
+
+/// Largest number of states [`observability`] and [`controllability`] accept. The PBH test costs
+/// one `(n + p) × n` complex SVD per eigenvalue, `O(n⁴)` in all: about a second at 100 states and
+/// hours at 2000 on one core. Larger models get [`Error::TooLarge`] instead of a run without end.
+pub const MAX_ANALYSIS_STATES: usize = 256;
+
 /// Numerical rank of `m` with tolerance `tol` (default `max(rows, cols)·eps·σ_max`).
-pub fn rank_report(m: &DMatrix<f64>, required: usize, tol: Option<f64>) -> RankReport {
-    let sv = linalg::singular_values(m);
+///
+/// # Errors
+/// As [`linalg::svd`]: a non-finite entry or an SVD that hits its iteration bound.
+pub fn rank_report(m: &DMatrix<f64>, required: usize, tol: Option<f64>) -> Result<RankReport> {
+    rank_report_of(linalg::singular_values(m)?, m.nrows(), m.ncols(), required, tol)
+}
+
+/// [`rank_report`] from singular values (descending) of a `rows × cols` matrix.
+fn rank_report_of(
+    sv: Vec<f64>,
+    rows: usize,
+    cols: usize,
+    required: usize,
+    tol: Option<f64>,
+) -> Result<RankReport> {
     let sigma_max = sv.first().copied().unwrap_or(0.0);
     let sigma_min = sv.last().copied().unwrap_or(0.0);
-    let tolerance = tol.unwrap_or_else(|| linalg::default_rank_tolerance(m.nrows(), m.ncols(), sigma_max));
+    let tolerance = tol.unwrap_or_else(|| linalg::default_rank_tolerance(rows, cols, sigma_max));
     let rank = sv.iter().filter(|&&s| s > tolerance).count();
     // The rank relevant to `required` columns: singular values beyond the smaller dimension are 0.
     let smallest_needed = if sv.len() >= required && required > 0 { sv[required - 1] } else { 0.0 };
     let condition = if smallest_needed > 0.0 { sigma_max / smallest_needed } else { f64::INFINITY };
-    RankReport {
+    Ok(RankReport {
         rank,
         required,
         tolerance,
@@ -161,7 +185,122 @@ pub fn rank_report(m: &DMatrix<f64>, required: usize, tol: Option<f64>) -> RankR
         sigma_min: if required > 0 { smallest_needed } else { sigma_min },
         condition,
         full_rank: rank >= required,
+    })
+}
+
+/// Bound on the sweeps of [`balance`]; each sweep rescales every state at most once. Hitting it is
+/// harmless (the scaling found so far is used) and LAPACK's `gebal` needs far fewer in practice.
+pub const MAX_BALANCE_SWEEPS: usize = 64;
+
+/// Balancing that would rescale no state by more than `2^BALANCE_SKIP_EXPONENT` (1024) is not
+/// applied: the pair is then analysed as given, so that the reported singular values are those of
+/// the user's matrices. A scaling that mild cannot move the `√eps`-relative tolerances across a
+/// decision of a well-posed problem; the badly scaled pairs that fool unbalanced rank decisions
+/// (issue 15: `A = [[0, 1e16], [0, 0]]`) need factors of `2^27` and more.
+pub const BALANCE_SKIP_EXPONENT: i32 = 10;
+
+/// Diagonal state scaling `d` (powers of two) that balances the pair `(A, C)` in the manner of
+/// SLICOT `TB01ID` / LAPACK `gebal`: for each state the norm of its column of `[A; C]` and of its row
+/// of `A` (diagonal excluded) are brought within a factor of two of each other. The balanced pair
+/// is `(D⁻¹ A D, C D)`; it has the same eigenvalues and the same observability structure, and it
+/// is (up to the power-of-two rounding) the same pair whatever diagonal scaling the input had, so
+/// rank decisions made on it are invariant under diagonal state scaling. States with a zero row or
+/// column are left alone. The controllability form passes `(Aᵀ, Bᵀ)`.
+pub fn balance(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Vec<f64> {
+    let n = a.nrows();
+    let mut ab = a.clone();
+    let mut cb = c.clone();
+    let mut d = vec![1.0_f64; n];
+    for _ in 0..MAX_BALANCE_SWEEPS {
+        let mut changed = false;
+        for i in 0..n {
+            let col = ((0..n).filter(|&j| j != i).map(|j| ab[(j, i)].powi(2)).sum::<f64>()
+                + cb.column(i).norm_squared())
+            .sqrt();
+            let row = (0..n).filter(|&j| j != i).map(|j| ab[(i, j)].powi(2)).sum::<f64>().sqrt();
+            if !(col > 0.0 && row > 0.0 && col.is_finite() && row.is_finite()) {
+                continue;
+            }
+            // f = 2^k with col·f ≈ row/f.
+            let k = (0.5 * (row / col).log2()).round() as i32;
+            if k == 0 {
+                continue;
+            }
+            let f = 2f64.powi(k);
+            // Apply only a clear improvement (gebal's 0.95 rule), so the sweeps terminate.
+            if (col * f).powi(2) + (row / f).powi(2) >= 0.95 * (col * col + row * row) {
+                continue;
+            }
+            d[i] *= f;
+            ab.column_mut(i).scale_mut(f);
+            cb.column_mut(i).scale_mut(f);
+            ab.row_mut(i).scale_mut(1.0 / f);
+            changed = true;
+        }
+        if !changed {
+            break;
+        }
     }
+    d
+}
+
+/// Checks that a Kalman matrix of `rows × cols` entries may be formed.
+fn kalman_size(what: &'static str, rows: usize, cols: usize) -> Result<()> {
+    let size = (rows as u128) * (cols as u128);
+    if size > MAX_KALMAN_ENTRIES as u128 {
+        return Err(Error::TooLarge {
+            what,
+            size,
+            limit: MAX_KALMAN_ENTRIES as u128,
+            unit: "matrix entries",
+        });
+    }
+    Ok(())
+}
+
+/// Singular values of the observability matrix `[C; C Â; …; C Â^{n−1}]` with `Â = A / σ`, without
+/// forming it: the blocks are stacked and compressed by QR (an orthogonal transformation, which keeps
+/// the singular values) whenever more than `2n` rows accumulate. `σ = 1` unless a power of `A`
+/// would leave the safe range of the decompositions (see [`linalg::SAFE_EXPONENT`]); then `σ` is
+/// the power of two at or above `‖A‖_F`, so `‖Â‖₂ ≤ 1` and no block can overflow. Returns the
+/// singular values (descending) and `σ`.
+fn kalman_singular_values(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<(Vec<f64>, f64)> {
+    let n = a.nrows();
+    let limit = 2f64.powi(linalg::SAFE_EXPONENT);
+    let c_abs = c.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    // A uniform power-of-two scale of C scales every singular value exactly by the same factor.
+    let c_scale = linalg::decomposition_scale(c_abs);
+    let c0 = c * c_scale;
+    let attempt = |sigma: f64| -> Option<DMatrix<f64>> {
+        let a_hat = if sigma == 1.0 { a.clone() } else { a / sigma };
+        let mut acc = DMatrix::<f64>::zeros(0, n);
+        let mut block = c0.clone();
+        for k in 0..n {
+            if block.iter().any(|x| x.is_nan() || x.abs() > limit) {
+                return None;
+            }
+            let rows = acc.nrows();
+            acc = acc.insert_rows(rows, block.nrows(), 0.0);
+            acc.rows_mut(rows, block.nrows()).copy_from(&block);
+            if acc.nrows() > 2 * n {
+                acc = acc.qr().r();
+            }
+            if k + 1 < n {
+                block = &block * &a_hat;
+            }
+        }
+        Some(acc)
+    };
+    let (acc, sigma) = match attempt(1.0) {
+        Some(acc) => (acc, 1.0),
+        None => {
+            let fro = linalg::frobenius(a.iter());
+            let sigma = 2f64.powi(fro.log2().ceil() as i32);
+            (attempt(sigma).ok_or(Error::NonFiniteIntermediate { stage: "observability matrix" })?, sigma)
+        }
+    };
+    let sv = linalg::singular_values(&acc)?.into_iter().map(|s| s / c_scale).collect();
+    Ok((sv, sigma))
 }
 
 /// Controllability matrix `[B, AB, A²B, …, A^{n−1}B]` (n x n·m).
@@ -181,6 +320,7 @@ pub fn rank_report(m: &DMatrix<f64>, required: usize, tol: Option<f64>) -> RankR
 pub fn ctrb(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let n = check_pair(a, "B", b, true)?;
     let m = b.ncols();
+    kalman_size("controllability matrix ctrb(A, B)", n, n.saturating_mul(m))?;
     let mut out = DMatrix::<f64>::zeros(n, n * m);
     let mut block = b.clone();
     for k in 0..n {
@@ -188,6 +328,9 @@ pub fn ctrb(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         if k + 1 < n {
             block = a * &block;
         }
+    }
+    if out.iter().any(|x| !x.is_finite()) {
+        return Err(Error::Overflow { what: "controllability matrix ctrb(A, B)" });
     }
     Ok(out)
 }
@@ -208,6 +351,7 @@ pub fn ctrb(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 pub fn obsv(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let n = check_pair(a, "C", c, false)?;
     let p = c.nrows();
+    kalman_size("observability matrix obsv(A, C)", n.saturating_mul(p), n)?;
     let mut out = DMatrix::<f64>::zeros(n * p, n);
     let mut block = c.clone();
     for k in 0..n {
@@ -215,6 +359,9 @@ pub fn obsv(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         if k + 1 < n {
             block = &block * a;
         }
+    }
+    if out.iter().any(|x| !x.is_finite()) {
+        return Err(Error::Overflow { what: "observability matrix obsv(A, C)" });
     }
     Ok(out)
 }
@@ -267,7 +414,7 @@ pub struct ModeReport {
 ///
 /// # Errors
 /// Shape/finiteness errors as [`obsv`]; [`Error::NoConvergence`] if the eigenvalue iteration hits
-/// its bound.
+/// its bound; [`Error::NonFiniteIntermediate`] if a decomposition meets an overflow.
 pub fn pbh_modes(
     a: &DMatrix<f64>,
     c: &DMatrix<f64>,
@@ -276,23 +423,23 @@ pub fn pbh_modes(
     stability_margin: f64,
 ) -> Result<Vec<ModeReport>> {
     check_pair(a, "C", c, false)?;
-    let scale = a.iter().chain(c.iter()).map(|x| x * x).sum::<f64>().sqrt();
+    let scale = linalg::frobenius(a.iter().chain(c.iter()));
     let eigenvalues = linalg::eigenvalues(a)?;
-    Ok(eigenvalues
+    eigenvalues
         .into_iter()
         .map(|lambda| {
-            let sigma_min = linalg::pbh_sigma_min(a, c, lambda);
+            let sigma_min = linalg::pbh_sigma_min(a, c, lambda)?;
             let tol = tolerance.unwrap_or_else(|| f64::EPSILON.sqrt() * (scale + lambda.norm()));
-            ModeReport {
+            Ok(ModeReport {
                 eigenvalue: lambda,
                 sigma_min,
                 tolerance: tol,
                 verdict: if sigma_min > tol { ModeVerdict::Retained } else { ModeVerdict::Lost },
                 stable: domain.is_stable_with_margin(lambda, stability_margin),
                 stability_distance: domain.stability_distance(lambda),
-            }
+            })
         })
-        .collect())
+        .collect()
 }
 
 /// Which property a [`PairReport`] is about.
@@ -337,6 +484,13 @@ pub struct PairReport {
     pub stability_tolerance: f64,
     /// Smallest PBH singular value over all modes: how close the pair is to losing the property.
     pub min_mode_sigma: f64,
+    /// The diagonal state scaling `d` of the balanced pair `(D⁻¹ A D, C D)` on which every number
+    /// and decision of this report was made (see [`balance`]); `None` when the pair was analysed
+    /// as given. Eigenvalues are unaffected.
+    pub state_scaling: Option<Vec<f64>>,
+    /// `σ` of the Kalman matrix `[C; C (A/σ); …]` whose singular values `matrix_rank` reports: 1
+    /// unless the powers of `A` would overflow (see [`MAX_KALMAN_ENTRIES`] and the module docs).
+    pub kalman_time_scale: f64,
     /// Disagreements between the tests, scaling problems, etc.
     pub warnings: Vec<String>,
 }
@@ -431,11 +585,32 @@ fn analyze_pair(
         }
     }
     let n = check_pair(a, "C", c, false)?;
-    let kalman = obsv(a, c)?;
-    let matrix_rank = rank_report(&kalman, n, opts.rank_tolerance);
+    if n > MAX_ANALYSIS_STATES {
+        return Err(Error::TooLarge {
+            what: "the observability/controllability analysis",
+            size: n as u128,
+            limit: MAX_ANALYSIS_STATES as u128,
+            unit: "states",
+        });
+    }
+    // Decide on the balanced pair when balancing matters (see [`balance`]); report the scaling.
+    let d = balance(a, c);
+    let limit = 2f64.powi(BALANCE_SKIP_EXPONENT);
+    let state_scaling = if d.iter().all(|&x| x <= limit && x >= 1.0 / limit) { None } else { Some(d) };
+    let (a_bal, c_bal);
+    let (a, c) = match &state_scaling {
+        None => (a, c),
+        Some(d) => {
+            a_bal = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * d[j] / d[i]);
+            c_bal = DMatrix::from_fn(c.nrows(), n, |i, j| c[(i, j)] * d[j]);
+            (&a_bal, &c_bal)
+        }
+    };
+    let (kalman_sv, kalman_time_scale) = kalman_singular_values(a, c)?;
+    let matrix_rank = rank_report_of(kalman_sv, n * c.nrows(), n, n, opts.rank_tolerance)?;
     let stability_tolerance = opts
         .stability_tolerance
-        .unwrap_or_else(|| f64::EPSILON.sqrt() * a.iter().map(|x| x * x).sum::<f64>().sqrt().max(1.0));
+        .unwrap_or_else(|| f64::EPSILON.sqrt() * linalg::frobenius(a.iter()).max(1.0));
     let effective_margin = opts.stability_margin + stability_tolerance;
     let modes = pbh_modes(a, c, domain, opts.pbh_tolerance, effective_margin)?;
     let stair = staircase_controllability(&a.transpose(), &c.transpose(), opts.staircase_tolerance)?;
@@ -457,6 +632,17 @@ fn analyze_pair(
         Property::Controllability => ("controllable", "uncontrollable"),
     };
     let mut warnings = Vec::new();
+    if let Some(d) = &state_scaling {
+        let (lo, hi) = d.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+        warnings.push(format!(
+            "the pair is badly scaled: every number and verdict here is for the balanced pair (D^-1 A D, C D) with state scaling d from {lo:e} to {hi:e} (see state_scaling)"
+        ));
+    }
+    if kalman_time_scale != 1.0 {
+        warnings.push(format!(
+            "the powers of A overflow: the Kalman matrix reported is that of A / {kalman_time_scale:e} (same rank structure, other singular values)"
+        ));
+    }
     if matrix_rank.full_rank != (order == n) {
         warnings.push(format!(
             "the rank of the Kalman matrix ({} of {n}) and the staircase decomposition ({word} part of dimension {order}, the verdict used) disagree: the pair is close to {weak} or badly scaled",
@@ -491,6 +677,8 @@ fn analyze_pair(
         stability_margin: opts.stability_margin,
         stability_tolerance,
         min_mode_sigma,
+        state_scaling,
+        kalman_time_scale,
         warnings,
     })
 }
@@ -540,7 +728,7 @@ pub struct Staircase {
 /// ```
 pub fn staircase_controllability(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: Option<f64>) -> Result<Staircase> {
     let n = check_pair(a, "B", b, true)?;
-    let fro = |m: &DMatrix<f64>| m.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let fro = |m: &DMatrix<f64>| linalg::frobenius(m.iter());
     let tolerance = tol.unwrap_or_else(|| f64::EPSILON.sqrt() * fro(a).max(fro(b)).max(1.0));
     let mut at = a.clone();
     let mut bt = b.clone();
@@ -613,8 +801,7 @@ fn row_compression(m: &DMatrix<f64>, tol: f64) -> Result<(DMatrix<f64>, usize)> 
         m.clone()
     };
     let bound = linalg::schur_iteration_bound(rows.max(padded.ncols()));
-    let svd = SVD::try_new(padded, true, false, f64::EPSILON, bound)
-        .ok_or(Error::NoConvergence { algorithm: "SVD (staircase rank decision)", iterations: bound })?;
+    let svd = linalg::svd("SVD (staircase rank decision)", padded, true, false)?;
     let rank = svd.singular_values.iter().filter(|&&s| s > tol).count();
     let u = svd
         .u

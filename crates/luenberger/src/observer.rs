@@ -101,7 +101,8 @@ pub fn domain_of(model: &Model) -> TimeDomain {
 /// # Errors
 /// [`Error::InvalidArgument`] unless `factor` is finite and positive, or when a discrete
 /// negative-real pole would map to an unpaired complex value (non-integer `factor`);
-/// [`Error::NonFinitePole`] for NaN/inf poles.
+/// [`Error::NonFinitePole`] for NaN/inf poles; [`Error::Overflow`] when a mapped pole is beyond the
+/// range of `f64` (`faster_poles([-10], 1e308)`).
 ///
 /// # Examples
 /// ```
@@ -119,7 +120,7 @@ pub fn faster_poles(poles: &[Complex<f64>], factor: f64, domain: TimeDomain) -> 
             reason: "must be positive and finite".to_string(),
         });
     }
-    poles
+    let out: Vec<Complex<f64>> = poles
         .iter()
         .map(|&p| match domain {
             TimeDomain::Continuous => Ok(p * factor),
@@ -140,7 +141,11 @@ pub fn faster_poles(poles: &[Complex<f64>], factor: f64, domain: TimeDomain) -> 
                 Ok(Complex::from_polar(p.norm().powf(factor), p.arg() * factor))
             }
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    if out.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        return Err(Error::Overflow { what: "the faster poles (pole times factor, or z^factor)" });
+    }
+    Ok(out)
 }
 
 /// A deadbeat discrete observer: all error-dynamics poles at zero, so the error vanishes in at

@@ -150,8 +150,8 @@ fn slicot_ab01od_staircase_block_sizes() {
     // 47.6865, 3.2480 (an orthogonal transformation is unique up to signs/rotations in the block,
     // so compare the invariant singular values of that block instead).
     let top = s.io.rows(0, 2).into_owned();
-    let sv = luenberger::linalg::singular_values(&top);
-    let published = luenberger::linalg::singular_values(&dmatrix![31.1199, 47.6865; 3.2480, 0.0]);
+    let sv = luenberger::linalg::singular_values(&top).unwrap();
+    let published = luenberger::linalg::singular_values(&dmatrix![31.1199, 47.6865; 3.2480, 0.0]).unwrap();
     assert!(
         (sv[0] - published[0]).abs() < 1e-3 && (sv[1] - published[1]).abs() < 1e-3,
         "{sv:?} vs {published:?}"
@@ -232,10 +232,10 @@ fn observability_staircase_has_the_dual_form() {
 #[test]
 fn rank_report_uses_and_reports_the_tolerance() {
     let m = dmatrix![1.0, 0.0; 0.0, 1e-10];
-    let r = rank_report(&m, 2, None);
+    let r = rank_report(&m, 2, None).unwrap();
     assert_eq!(r.rank, 2);
     assert!((r.tolerance - 2.0 * f64::EPSILON).abs() < 1e-30);
     assert_eq!(r.sigma_min, 1e-10);
-    let loose = rank_report(&m, 2, Some(1e-8));
+    let loose = rank_report(&m, 2, Some(1e-8)).unwrap();
     assert_eq!((loose.rank, loose.full_rank, loose.tolerance), (1, false, 1e-8));
 }

@@ -21,7 +21,7 @@
 //! `poles_domain = "continuous"` says they are s-plane poles. Conventions: `u = −K x`, observer
 //! error dynamics `A − L C` (predictor) or `(I − M C) Ad` (current).
 
-use crate::design_file::{self, DesignFile, FileError};
+use crate::design_file::{self, DesignFile, FileError, PoleValue};
 use crate::report;
 use crate::CliError;
 use clap::Args;
@@ -64,43 +64,6 @@ pub struct DesignOutput {
     pub separation: Option<SeparationReport>,
 }
 
-/// One section's pole specification, parsed.
-struct Section<'a> {
-    name: &'static str,
-    table: &'a toml::value::Table,
-}
-
-impl<'a> Section<'a> {
-    fn get(&self, key: &str) -> Option<&'a toml::Value> {
-        self.table.get(key)
-    }
-}
-
-fn section<'a>(
-    file: &DesignFile,
-    name: &'static str,
-    v: &'a Option<toml::Value>,
-) -> Result<Option<Section<'a>>, FileError> {
-    match v {
-        None => Ok(None),
-        Some(toml::Value::Table(t)) => Ok(Some(Section { name, table: t })),
-        Some(_) => Err(file.error("", name, "must be a table (a [section])")),
-    }
-}
-
-fn check_keys(file: &DesignFile, s: &Section, allowed: &[&str]) -> Result<(), FileError> {
-    for k in s.table.keys() {
-        if !allowed.contains(&k.as_str()) {
-            return Err(file.error(
-                s.name,
-                k,
-                format!("unknown key; expected one of: {}", allowed.join(", ")),
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// Parses `"-2+1j"`, `"3j"`, `"-0.5"`, `"1-2i"` into a complex number.
 pub fn parse_complex(text: &str) -> Option<Complex<f64>> {
     let s: String = text.chars().filter(|c| !c.is_whitespace()).collect();
@@ -128,79 +91,69 @@ pub fn parse_complex(text: &str) -> Option<Complex<f64>> {
     (re.is_finite() && im.is_finite()).then_some(Complex::new(re, im))
 }
 
-fn poles(file: &DesignFile, s: &Section, v: &toml::Value) -> Result<Vec<Complex<f64>>, FileError> {
-    let toml::Value::Array(items) = v else {
-        return Err(file.error(s.name, "poles", "must be a list of poles"));
-    };
-    let number = |x: &toml::Value| match x {
-        toml::Value::Float(f) => Some(*f),
-        toml::Value::Integer(i) => Some(*i as f64),
-        _ => None,
-    };
-    items
-        .iter()
-        .enumerate()
-        .map(|(i, item)| {
-            let bad = |what: &str| file.error(s.name, "poles", format!("entry {i}: {what}"));
-            match item {
-                toml::Value::String(t) => parse_complex(t)
-                    .ok_or_else(|| bad(&format!("cannot read \"{t}\" as a number like \"-2+1j\""))),
-                toml::Value::Array(pair) if pair.len() == 2 => match (number(&pair[0]), number(&pair[1])) {
-                    (Some(re), Some(im)) => Ok(Complex::new(re, im)),
-                    _ => Err(bad("a pair must be [re, im] numbers")),
-                },
-                other => number(other)
-                    .map(|re| Complex::new(re, 0.0))
-                    .ok_or_else(|| bad("expected a number, a string like \"-2+1j\" or a pair [re, im]")),
-            }
-        })
-        .collect()
-}
-
-fn string<'a>(file: &DesignFile, s: &Section<'a>, key: &str) -> Result<Option<&'a str>, FileError> {
-    match s.get(key) {
-        None => Ok(None),
-        Some(toml::Value::String(t)) => Ok(Some(t.as_str())),
-        Some(_) => Err(file.error(s.name, key, "must be a string")),
-    }
-}
-
-fn options(file: &DesignFile, s: &Section) -> Result<PlaceOptions, FileError> {
+fn method(file: &DesignFile, section: &str, name: &Option<String>) -> Result<PlaceOptions, FileError> {
     let mut o = PlaceOptions::default();
-    if let Some(m) = string(file, s, "method")? {
-        o.method = m.parse::<PlacementMethod>().map_err(|e| file.error(s.name, "method", e.to_string()))?;
+    if let Some(m) = name {
+        o.method = m.parse::<PlacementMethod>().map_err(|e| file.error(section, "method", e.to_string()))?;
     }
     Ok(o)
 }
 
 /// Maps s-plane poles to the design domain when `poles_domain = "continuous"` on a discrete design.
+/// A pole that maps to a non-finite `z = exp(s Ts)` is the file's error.
 fn map_domain(
     file: &DesignFile,
-    s: &Section,
-    p: Vec<Complex<f64>>,
+    section: &str,
+    poles_domain: Option<&str>,
+    p: &[PoleValue],
     ts: Option<f64>,
 ) -> Result<Vec<Complex<f64>>, FileError> {
-    match string(file, s, "poles_domain")? {
+    let p: Vec<Complex<f64>> = p.iter().map(|v| v.0).collect();
+    match poles_domain {
         None => Ok(p),
-        Some("continuous") => Ok(match ts {
-            Some(ts) => p.into_iter().map(|z| (z * ts).exp()).collect(),
-            None => p,
-        }),
+        Some("continuous") => match ts {
+            Some(ts) => p
+                .into_iter()
+                .map(|s| {
+                    let z = (s * ts).exp();
+                    if z.re.is_finite() && z.im.is_finite() {
+                        Ok(z)
+                    } else {
+                        Err(file.error(
+                            section,
+                            "poles",
+                            format!("the continuous pole {} maps to z = exp(s Ts) beyond the range of f64 (Ts = {ts})", report::complex(s)),
+                        ))
+                    }
+                })
+                .collect(),
+            None => Ok(p),
+        },
         Some("discrete") => {
             if ts.is_none() {
-                return Err(file.error(
-                    s.name,
-                    "poles_domain",
-                    "discrete poles need a discrete model or [discretize]",
-                ));
+                return Err(file.error(section, "poles_domain", "discrete poles need a discrete model or [discretize]"));
             }
             Ok(p)
         }
         Some(other) => Err(file.error(
-            s.name,
+            section,
             "poles_domain",
             format!("unknown domain \"{other}\"; expected \"continuous\" or \"discrete\""),
         )),
+    }
+}
+
+/// A library error caused by what a section asks for (the poles, the form) is the file's error
+/// (exit 2, with file, line and field); anything else is a computation error (exit 1).
+fn section_error(file: &DesignFile, section: &str, e: luenberger::Error) -> CliError {
+    use luenberger::Error as E;
+    match &e {
+        E::PoleCount { .. }
+        | E::NonFinitePole { .. }
+        | E::UnpairedComplexPole { .. }
+        | E::PoleMultiplicity { .. } => CliError::File(file.error(section, "poles", e.to_string())),
+        E::InvalidArgument { what: "form", .. } => CliError::File(file.error(section, "form", e.to_string())),
+        _ => CliError::Compute(e),
     }
 }
 
@@ -227,8 +180,8 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
 /// # Errors
 /// File errors (exit 2) for malformed sections; computation errors (exit 1) from the design.
 pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliError> {
-    let ctrl = section(file, "controller", &file.controller)?;
-    let obs = section(file, "observer", &file.observer)?;
+    let ctrl = file.controller.as_ref();
+    let obs = file.observer.as_ref();
     if ctrl.is_none() && obs.is_none() {
         return Err(CliError::File(file.error(
             "",
@@ -248,19 +201,16 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
 
     let mut controller = None;
     let mut controller_poles = None;
-    if let Some(s) = &ctrl {
-        check_keys(file, s, &["poles", "method", "poles_domain"])?;
-        let v = s.get("poles").ok_or_else(|| file.error("controller", "poles", "is required"))?;
-        let p = map_domain(file, s, poles(file, s, v)?, ts)?;
-        let o = options(file, s)?;
-        controller = Some(state_feedback(&model, &p, &o)?);
+    if let Some(s) = ctrl {
+        let p = map_domain(file, "controller", s.poles_domain.as_deref(), &s.poles, ts)?;
+        let o = method(file, "controller", &s.method)?;
+        controller = Some(state_feedback(&model, &p, &o).map_err(|e| section_error(file, "controller", e))?);
         controller_poles = Some(p);
     }
 
     let mut observer = None;
-    if let Some(s) = &obs {
-        check_keys(file, s, &["poles", "speed_factor", "deadbeat", "form", "method", "poles_domain"])?;
-        let form = match string(file, s, "form")? {
+    if let Some(s) = obs {
+        let form = match s.form.as_deref() {
             None | Some("predictor") => ObserverForm::Predictor,
             Some("current") => ObserverForm::Current,
             Some(other) => {
@@ -271,14 +221,15 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
                 )))
             }
         };
-        let deadbeat = match s.get("deadbeat") {
-            None => false,
-            Some(toml::Value::Boolean(b)) => *b,
-            Some(_) => {
-                return Err(CliError::File(file.error("observer", "deadbeat", "must be true or false")))
-            }
-        };
-        let given = [s.get("poles").is_some(), s.get("speed_factor").is_some(), deadbeat];
+        if form == ObserverForm::Current && ts.is_none() {
+            return Err(CliError::File(file.error(
+                "observer",
+                "form",
+                "the current form needs a discrete model or a [discretize] section",
+            )));
+        }
+        let deadbeat = s.deadbeat.unwrap_or(false);
+        let given = [s.poles.is_some(), s.speed_factor.is_some(), deadbeat];
         if given.iter().filter(|&&g| g).count() != 1 {
             return Err(CliError::File(file.error(
                 "observer",
@@ -286,14 +237,9 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
                 "give exactly one of `poles`, `speed_factor` (with a [controller]) or `deadbeat = true`",
             )));
         }
-        let p = if let Some(v) = s.get("poles") {
-            map_domain(file, s, poles(file, s, v)?, ts)?
-        } else if let Some(v) = s.get("speed_factor") {
-            let factor = match v {
-                toml::Value::Float(f) => *f,
-                toml::Value::Integer(i) => *i as f64,
-                _ => return Err(CliError::File(file.error("observer", "speed_factor", "must be a number"))),
-            };
+        let p = if let Some(p) = &s.poles {
+            map_domain(file, "observer", s.poles_domain.as_deref(), p, ts)?
+        } else if let Some(factor) = s.speed_factor {
             let base = controller_poles.as_ref().ok_or_else(|| {
                 file.error(
                     "observer",
@@ -313,8 +259,8 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
             }
             vec![Complex::new(0.0, 0.0); model.a().nrows()]
         };
-        let o = options(file, s)?;
-        observer = Some(observer_gain(&model, &p, form, &o)?);
+        let o = method(file, "observer", &s.method)?;
+        observer = Some(observer_gain(&model, &p, form, &o).map_err(|e| section_error(file, "observer", e))?);
     }
 
     let separation = match (&controller, &observer) {

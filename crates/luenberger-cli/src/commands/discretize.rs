@@ -48,6 +48,12 @@ pub fn run(args: &DiscretizeArgs) -> Result<(), CliError> {
     } else {
         None
     };
+    if override_settings.is_some() && file.model()?.is_discrete() {
+        return Err(CliError::Usage(format!(
+            "{}: the model is already discrete; --ts, --method and --prewarp apply to continuous models only",
+            args.file.display()
+        )));
+    }
     let discrete = file.discrete_model(override_settings)?.ok_or_else(|| {
         CliError::Usage(format!(
             "{}: the model is continuous and the file has no [discretize] section; add one or pass --ts",

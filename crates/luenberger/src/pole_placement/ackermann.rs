@@ -25,12 +25,10 @@ pub(crate) fn place_ackermann(
     let ctrb = controllability_matrix(a, b);
     let mut en = DMatrix::zeros(n, 1);
     en[(n - 1, 0)] = 1.0;
-    let w = ctrb
-        .transpose()
-        .lu()
-        .solve(&en)
-        .filter(|w| w.iter().all(|v| v.is_finite()))
-        .ok_or(Error::Singular { what: "controllability matrix", rcond: 0.0 })?;
+    let w =
+        ctrb.transpose().lu().solve(&en).filter(|w| w.iter().all(|v| v.is_finite())).ok_or_else(|| {
+            Error::Singular { what: "controllability matrix", rcond: crate::linalg::rcond(&ctrb) }
+        })?;
     let gain = w.transpose() * characteristic_matrix(a, items);
     let _ = expand(items);
     Ok(MethodOutcome {

@@ -3,9 +3,9 @@
 //! `eps · ‖T‖` so that repeated (defective) eigenvalues give nearly parallel vectors — and hence a
 //! huge, honest condition number — instead of a division by zero.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::linalg;
-use nalgebra::{Complex, DMatrix, Schur};
+use nalgebra::{Complex, DMatrix};
 
 /// Eigenvalues and unit eigenvector columns.
 pub(crate) type Eigenpairs = (Vec<Complex<f64>>, DMatrix<Complex<f64>>);
@@ -15,10 +15,7 @@ pub(crate) type Eigenpairs = (Vec<Complex<f64>>, DMatrix<Complex<f64>>);
 pub(crate) fn eigenvectors(a: &DMatrix<f64>) -> Result<Eigenpairs> {
     let n = a.nrows();
     let ac = a.map(|x| Complex::new(x, 0.0));
-    let bound = linalg::schur_iteration_bound(n);
-    let (q, t) = Schur::try_new(ac, f64::EPSILON, bound)
-        .ok_or(Error::NoConvergence { algorithm: "complex Schur decomposition", iterations: bound })?
-        .unpack();
+    let (q, t) = linalg::complex_schur(&ac)?;
     let tnorm = t.norm().max(f64::MIN_POSITIVE);
     let small = f64::EPSILON * tnorm;
     let mut v = DMatrix::<Complex<f64>>::zeros(n, n);
@@ -53,35 +50,40 @@ pub(crate) fn eigenvectors(a: &DMatrix<f64>) -> Result<Eigenpairs> {
 /// κ₂ of the unit-column eigenvector matrix of `a` (∞ when it is singular to working precision).
 pub(crate) fn eigenvector_condition(a: &DMatrix<f64>) -> Result<f64> {
     let (_, x) = eigenvectors(a)?;
-    Ok(condition_complex(&x))
+    condition_complex(&x)
 }
 
 /// κ₂ of a complex square matrix from its singular values.
-pub(crate) fn condition_complex(x: &DMatrix<Complex<f64>>) -> f64 {
+///
+/// # Errors
+/// [`Error::NoConvergence`] from the guarded SVD.
+pub(crate) fn condition_complex(x: &DMatrix<Complex<f64>>) -> Result<f64> {
     if x.nrows() == 0 {
-        return 1.0;
+        return Ok(1.0);
     }
     if x.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
-        return f64::INFINITY;
+        return Ok(f64::INFINITY);
     }
-    let s = x.singular_values();
-    let smax = s.iter().copied().fold(0.0, f64::max);
-    let smin = s.iter().copied().fold(f64::INFINITY, f64::min);
-    if smin > 0.0 {
-        smax / smin
-    } else {
-        f64::INFINITY
-    }
+    let s = linalg::singular_values_complex(x)?;
+    let smax = s.first().copied().unwrap_or(0.0);
+    let smin = s.last().copied().unwrap_or(0.0);
+    Ok(if smin > 0.0 { smax / smin } else { f64::INFINITY })
 }
 
 /// κ₂ of a real square matrix.
-pub(crate) fn condition_real(x: &DMatrix<f64>) -> f64 {
-    let s = linalg::singular_values(x);
-    match (s.first(), s.last()) {
+///
+/// # Errors
+/// [`Error::NoConvergence`] from the guarded SVD.
+pub(crate) fn condition_real(x: &DMatrix<f64>) -> Result<f64> {
+    if x.iter().any(|v| !v.is_finite()) {
+        return Ok(f64::INFINITY);
+    }
+    let s = linalg::singular_values(x)?;
+    Ok(match (s.first(), s.last()) {
         (Some(&hi), Some(&lo)) if lo > 0.0 && hi.is_finite() => hi / lo,
         (Some(_), Some(_)) => f64::INFINITY,
         _ => 1.0,
-    }
+    })
 }
 
 #[cfg(test)]

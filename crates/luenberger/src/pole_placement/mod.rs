@@ -324,11 +324,11 @@ impl InputBasis {
 /// decomposed through their transpose (nalgebra's vectors for wide inputs are not reliable).
 pub(crate) fn thin_svd(mat: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>, DMatrix<f64>)> {
     let (r, c) = mat.shape();
-    let bound = 100 * (r + c).max(1);
+    let bound = linalg::schur_iteration_bound(r.max(c));
     let fail = Error::NoConvergence { algorithm: "singular value decomposition", iterations: bound };
     let wide = c > r;
     let work = if wide { mat.transpose() } else { mat.clone() };
-    let svd = nalgebra::SVD::try_new(work, true, true, f64::EPSILON, bound).ok_or(fail.clone())?;
+    let svd = linalg::svd("singular value decomposition", work, true, true)?;
     let (u, vt) = match (svd.u, svd.v_t) {
         (Some(u), Some(vt)) => (u, vt),
         _ => return Err(fail),
@@ -630,12 +630,12 @@ pub(crate) fn check_uncontrollable(
     poles: &[Complex<f64>],
     options: &PlaceOptions,
 ) -> Result<()> {
-    let scale = (a.norm_squared() + b.norm_squared()).sqrt().max(f64::MIN_POSITIVE);
+    let scale = linalg::frobenius(a.iter().chain(b.iter())).max(f64::MIN_POSITIVE);
     let at = a.transpose();
     let bt = b.transpose();
     let mut used = vec![false; poles.len()];
     for lambda in linalg::eigenvalues(a)? {
-        let sigma = linalg::pbh_sigma_min(&at, &bt, lambda);
+        let sigma = linalg::pbh_sigma_min(&at, &bt, lambda)?;
         if sigma > options.controllability_tolerance * scale {
             continue;
         }

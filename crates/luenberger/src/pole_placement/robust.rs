@@ -71,6 +71,7 @@
 use super::eigenvectors::condition_real;
 use super::{InputBasis, MethodOutcome, PlaceOptions, PoleItem};
 use crate::error::{Error, Result};
+use crate::linalg;
 use nalgebra::{Complex, ComplexField, DMatrix};
 use wide::f64x4;
 
@@ -263,14 +264,13 @@ pub(crate) fn place_robust(
                 scaled.column_mut(j).scale_mut(std::f64::consts::SQRT_2);
             }
         }
-        let kappa = condition_real(&scaled);
-        (xr, kappa)
+        condition_real(&scaled).map(|kappa| (xr, kappa))
     };
     let (xr, kappa) = if best_is_final {
-        to_original(&ws.x)
+        to_original(&ws.x)?
     } else {
-        let last = to_original(&ws.x);
-        let kept = to_original(&best.x);
+        let last = to_original(&ws.x)?;
+        let kept = to_original(&best.x)?;
         if kept.1 < last.1 {
             kept
         } else {
@@ -282,9 +282,9 @@ pub(crate) fn place_robust(
         .transpose()
         .lu()
         .solve(&rhs.transpose())
-        .ok_or(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 })?;
+        .ok_or(Error::Singular { what: "eigenvector matrix X", rcond: 1.0 / kappa })?;
     if kt.iter().any(|v| !v.is_finite()) {
-        return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 });
+        return Err(Error::Singular { what: "eigenvector matrix X", rcond: 1.0 / kappa });
     }
     Ok(MethodOutcome {
         gain: kt.transpose(),
@@ -1056,10 +1056,11 @@ fn null_space_svd<T: ComplexField<RealField = f64> + Copy>(
             m[(i, nc + j)] = T::from_real(f[(i, j)]);
         }
     }
-    let bound = 100 * n.max(1);
-    let svd = nalgebra::SVD::try_new(m, false, true, f64::EPSILON, bound)
-        .ok_or(Error::NoConvergence { algorithm: "SVD null space", iterations: bound })?;
-    let vt = svd.v_t.ok_or(Error::NoConvergence { algorithm: "SVD null space", iterations: bound })?;
+    let svd = linalg::svd("SVD null space", m, false, true)?;
+    let vt = svd.v_t.ok_or(Error::NoConvergence {
+        algorithm: "SVD null space",
+        iterations: linalg::schur_iteration_bound(n),
+    })?;
     let s = svd.singular_values;
     // nalgebra leaves the singular values unordered: sort, then take the r smallest plus any
     // further negligible ones.

@@ -274,11 +274,9 @@ fn place_block(st: &mut SchurState, j: usize, g: usize, targets: &[PoleItem], to
             }
             let id = DMatrix::<f64>::identity(2, 2);
             let ptg = &tg * &tg - &tg * sum + id * prod;
-            let w = ctrb
-                .transpose()
-                .lu()
-                .solve(&DMatrix::from_column_slice(2, 1, &[0.0, 1.0]))
-                .ok_or(Error::Singular { what: "2x2 controllability matrix", rcond: 0.0 })?;
+            let w = ctrb.transpose().lu().solve(&DMatrix::from_column_slice(2, 1, &[0.0, 1.0])).ok_or_else(
+                || Error::Singular { what: "2x2 controllability matrix", rcond: crate::linalg::rcond(&ctrb) },
+            )?;
             let gt = w.transpose() * ptg; // 1 x 2
             (v1 * gt) / s1
         }

@@ -1,0 +1,150 @@
+//! Issue 15's reproducers (hostile input): every one returns a finite answer or a typed error,
+//! never a panic, an abort or a hang.
+
+use luenberger::observability::{
+    controllability, ctrb, observability, obsv, AnalysisOptions, MAX_ANALYSIS_STATES, MAX_KALMAN_ENTRIES,
+};
+use luenberger::pole_placement::TimeDomain;
+use luenberger::{
+    faster_poles, observer_gain, place, Complex, ContinuousStateSpace, DMatrix, Error, Model, ObserverForm,
+    PlaceOptions,
+};
+use nalgebra::dmatrix;
+
+fn sys(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>) -> ContinuousStateSpace {
+    ContinuousStateSpace::new(a, b, c, None).unwrap()
+}
+
+fn real(p: &[f64]) -> Vec<Complex<f64>> {
+    p.iter().map(|&x| Complex::new(x, 0.0)).collect()
+}
+
+/// `Ok` results must be finite; errors must be one of the typed "out of range" answers.
+fn finite_or_typed<T>(what: &str, r: luenberger::Result<T>, finite: impl Fn(&T) -> bool) {
+    match r {
+        Ok(v) => assert!(finite(&v), "{what}: Ok with non-finite content"),
+        Err(e) => {
+            // Whatever variant, it must print a message (no panic path) and not blame "A" for an
+            // overflow that happened inside.
+            let msg = e.to_string();
+            assert!(!msg.is_empty(), "{what}");
+            assert!(!matches!(e, Error::NonFinite { .. }), "{what}: input was finite, got {msg}");
+        }
+    }
+}
+
+#[test]
+fn svd_on_entries_near_1e155_does_not_panic() {
+    // controllability([[0, 1e155], [0, 0]], [0, 1e155])
+    let s = sys(dmatrix![0.0, 1e155; 0.0, 0.0], dmatrix![0.0; 1e155], dmatrix![1.0, 0.0]);
+    let r = controllability(&s, &AnalysisOptions::default()).unwrap();
+    // x2 is driven, x1 through A: controllable, whatever the scale.
+    assert!(r.holds, "{r:?}");
+    assert!(r.matrix_rank.singular_values.iter().all(|x| x.is_finite()));
+    // place, observer_gain and observability on 1e155·ones((2, 2)).
+    let big = DMatrix::from_element(2, 2, 1e155);
+    let poles = real(&[-1.0, -2.0]);
+    finite_or_typed("place", place(&big, &big, &poles, &PlaceOptions::default()), |(k, rep)| {
+        k.iter().all(|x| x.is_finite()) && rep.achieved.iter().all(|z| z.re.is_finite())
+    });
+    let m = Model::Continuous(sys(big.clone(), big.clone(), big.clone()));
+    finite_or_typed(
+        "observer_gain",
+        observer_gain(&m, &poles, ObserverForm::Predictor, &PlaceOptions::default()),
+        |d| d.gain.iter().all(|x| x.is_finite()),
+    );
+    finite_or_typed("observability", observability(&m, &AnalysisOptions::default()), |r| {
+        r.modes.iter().all(|m| m.sigma_min.is_finite())
+    });
+}
+
+#[test]
+fn overflowing_kalman_matrices_do_not_hang() {
+    // observability(diag([1e200, 2e200, 3e200]), ones((1, 3))): A² overflows.
+    let a = DMatrix::from_diagonal(&nalgebra::dvector![1e200, 2e200, 3e200]);
+    let s = sys(a, DMatrix::from_element(3, 1, 1.0), DMatrix::from_element(1, 3, 1.0));
+    let r = observability(&s, &AnalysisOptions::default()).unwrap();
+    assert!(r.kalman_time_scale > 1.0, "{r:?}");
+    assert!(r.matrix_rank.singular_values.iter().all(|x| x.is_finite()));
+    // The (time-scaled) Kalman matrix has full rank; PBH and the staircase compare C (entries 1)
+    // with A (entries 1e200) and call every mode unobservable at working precision. The report
+    // says that the tests disagree instead of choosing silently.
+    assert_eq!(r.matrix_rank.rank, 3);
+    assert!(r.warnings.iter().any(|w| w.contains("overflow")), "{:?}", r.warnings);
+    assert!(r.warnings.iter().any(|w| w.contains("disagree")), "{:?}", r.warnings);
+    assert!(r.modes.iter().all(|m| m.sigma_min.is_finite() && m.tolerance.is_finite()));
+    let r = controllability(&s, &AnalysisOptions::default()).unwrap();
+    assert!(r.matrix_rank.singular_values.iter().all(|x| x.is_finite()));
+    // A 100-state diagonal model with modes −1 … −2000: A^99 overflows.
+    let n = 100;
+    let modes = nalgebra::DVector::from_fn(n, |i, _| -1.0 - 1999.0 * i as f64 / (n - 1) as f64);
+    let s = sys(
+        DMatrix::from_diagonal(&modes),
+        DMatrix::from_element(n, 1, 1.0),
+        DMatrix::from_element(1, n, 1.0),
+    );
+    let r = observability(&s, &AnalysisOptions::default()).unwrap();
+    assert!(r.matrix_rank.singular_values.iter().all(|x| x.is_finite()));
+    assert_eq!(r.states, n);
+}
+
+#[test]
+fn kalman_matrices_above_the_size_limit_are_refused_before_allocating() {
+    // ctrb(eye(2000), ones((2000, 1000))) would be 2000 x 2,000,000 (32 GB).
+    let a = DMatrix::<f64>::identity(2000, 2000);
+    let b = DMatrix::from_element(2000, 1000, 1.0);
+    match ctrb(&a, &b).unwrap_err() {
+        Error::TooLarge { size, limit, .. } => {
+            assert_eq!(size, 2000 * 2000 * 1000);
+            assert_eq!(limit, MAX_KALMAN_ENTRIES as u128);
+        }
+        e => panic!("expected TooLarge, got {e}"),
+    }
+    assert!(matches!(obsv(&a, &b.transpose()), Err(Error::TooLarge { .. })));
+    // The analysis refuses models beyond its state limit instead of running for hours.
+    let n = MAX_ANALYSIS_STATES + 1;
+    let s = sys(DMatrix::identity(n, n), DMatrix::from_element(n, 1, 1.0), DMatrix::from_element(1, n, 1.0));
+    let e = observability(&s, &AnalysisOptions::default()).unwrap_err();
+    assert!(matches!(e, Error::TooLarge { unit: "states", .. }), "{e}");
+}
+
+#[test]
+fn non_finite_results_are_errors() {
+    // ctrb with entries near 1e200 overflows: an error naming the matrix, not a matrix of inf.
+    let e = ctrb(&dmatrix![1e200, 0.0; 0.0, 1e200], &dmatrix![1e200; 1e200]).unwrap_err();
+    assert!(matches!(e, Error::Overflow { .. }), "{e}");
+    assert!(e.to_string().contains("controllability matrix"), "{e}");
+    let e = obsv(&dmatrix![1e200, 0.0; 0.0, 1e200], &dmatrix![1e200, 1e200]).unwrap_err();
+    assert!(e.to_string().contains("observability matrix"), "{e}");
+    // faster_poles([-10], 1e308) = -1e309 = -inf.
+    for domain in [TimeDomain::Continuous, TimeDomain::Discrete] {
+        let e = faster_poles(&real(&[-10.0]), 1e308, domain).unwrap_err();
+        assert!(matches!(e, Error::Overflow { .. }), "{domain:?}: {e}");
+    }
+    let e = faster_poles(&real(&[2.0]), 1100.0, TimeDomain::Discrete).unwrap_err();
+    assert!(matches!(e, Error::Overflow { .. }), "{e}");
+}
+
+#[test]
+fn rank_verdicts_do_not_depend_on_the_state_scaling() {
+    // observability([[0, 1e16], [0, 0]], [1, 0]): x2 = 1e-16 · (velocity) is seen through A.
+    let s = sys(dmatrix![0.0, 1e16; 0.0, 0.0], dmatrix![0.0; 1.0], dmatrix![1.0, 0.0]);
+    let r = observability(&s, &AnalysisOptions::default()).unwrap();
+    assert!(r.holds && r.weakly_holds, "{r:?}");
+    assert_eq!(r.matrix_rank.rank, 2);
+    assert!(r.state_scaling.is_some());
+    assert!(r.warnings.iter().any(|w| w.contains("badly scaled")), "{:?}", r.warnings);
+    // observer_gain places [-1, -2] on the same pair.
+    let d = observer_gain(
+        &Model::Continuous(s),
+        &real(&[-1.0, -2.0]),
+        ObserverForm::Predictor,
+        &PlaceOptions::default(),
+    )
+    .unwrap();
+    assert!(d.report.max_relative_pole_error < 1e-8);
+    // A well-scaled pair is analysed as given.
+    let s = sys(dmatrix![0.0, 1.0; 0.0, -1.0], dmatrix![0.0; 5.0], dmatrix![1.0, 0.0]);
+    let r = observability(&s, &AnalysisOptions::default()).unwrap();
+    assert!(r.state_scaling.is_none() && r.kalman_time_scale == 1.0);
+}
