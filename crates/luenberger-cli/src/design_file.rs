@@ -378,6 +378,10 @@ pub fn load(path: &Path) -> Result<DesignFile, FileError> {
     parse(path, &text)
 }
 
+/// `M0` counts as symmetric when `max |M0 − M0ᵀ| ≤ SYMMETRY_TOLERANCE · max |M0|` (rounding in
+/// numbers written with about 12 significant digits).
+pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
+
 /// Largest design file (and URDF, through the CLI) read: 16 MiB. A design file is a few hundred
 /// bytes and the largest robot description in common use a few megabytes; the limit keeps
 /// `luenberger design /dev/zero` from growing without bound.
@@ -828,6 +832,18 @@ impl DesignFile {
             }
             None => DMatrix::zeros(n, n),
         };
+        // An inertia matrix is symmetric positive definite; anything else is not a mass matrix.
+        let asym = (&m0 - m0.transpose()).amax();
+        if asym > SYMMETRY_TOLERANCE * m0.amax() {
+            return Err(self.error(
+                "model",
+                "M0",
+                format!("must be symmetric (an inertia matrix); largest |M0 - M0ᵀ| entry is {asym:e}"),
+            ));
+        }
+        if m0.clone().cholesky().is_none() {
+            return Err(self.error("model", "M0", "must be positive definite (an inertia matrix)"));
+        }
         let minv = m0.clone().lu().try_inverse().ok_or_else(|| {
             self.error("model", "M0", "is singular (the inertia matrix must be invertible)")
         })?;

@@ -176,3 +176,20 @@ fn input_limits() {
         assert!(!err.contains("panicked"), "{cmd}: {err}");
     }
 }
+
+#[test]
+fn misleading_messages() {
+    // second_order accepts only a symmetric positive definite M0.
+    for (name, m0) in [("nonsym", "[[1.0, 0.5], [0.0, 1.0]]"), ("indef", "[[1.0, 0.0], [0.0, -1.0]]")] {
+        let text = format!("[model]\nkind = \"second_order\"\nM0 = {m0}\nD0 = [[1.0, 0.0], [0.0, 1.0]]\n");
+        let p = write(&format!("{name}.toml"), &text);
+        let (code, _, err) = run(&["analyze", p.to_str().unwrap()]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains("model.M0"), "{name}: {err}");
+    }
+    // C = 0: said in the observer's terms, not "rank(B) = 0".
+    let text = "[model]\nkind = \"matrices\"\nA = [[0.0, 1.0], [0.0, 0.0]]\nB = [[0.0], [1.0]]\nC = [[0.0, 0.0]]\n[observer]\npoles = [-1.0, -2.0]\n";
+    let p = write("c_zero.toml", text);
+    let (_, _, err) = run(&["design", p.to_str().unwrap()]);
+    assert!(err.contains("output matrix is zero") && !err.contains("rank(B)"), "{err}");
+}

@@ -63,8 +63,28 @@ pub fn observer_gain(
             })
         }
     };
+    if c.iter().all(|&x| x == 0.0) {
+        // Said here in the observer's terms; the dual placement would talk about rank(B) = 0.
+        return Err(Error::InvalidArgument {
+            what: "C",
+            value: "0".to_string(),
+            reason:
+                "the output matrix is zero: the output sees no mode, so no observer gain can move any pole"
+                    .to_string(),
+        });
+    }
     let (k, mut report) = place(&a.transpose(), &pair_c.transpose(), poles, options).map_err(dual_error)?;
     let domain = domain_of(model);
+    // The error dynamics as computed (not as requested): warn when they are not stable.
+    let unstable_achieved: Vec<Complex<f64>> =
+        report.achieved.iter().copied().filter(|p| !domain.is_stable(*p)).collect();
+    if !unstable_achieved.is_empty() && poles.iter().all(|p| domain.is_stable(*p)) {
+        report.warnings.push(format!(
+            "the achieved error dynamics ({}) are not stable: {}; the estimation error will not converge",
+            if form == ObserverForm::Current { "(I - M C) Ad" } else { "A - L C" },
+            format_poles(&unstable_achieved)
+        ));
+    }
     let unstable: Vec<Complex<f64>> = poles.iter().copied().filter(|p| !domain.is_stable(*p)).collect();
     if !unstable.is_empty() {
         report.warnings.push(format!(
