@@ -64,8 +64,28 @@ pub fn observer_gain(
             })
         }
     };
+    if c.iter().all(|&x| x == 0.0) {
+        // Said here in the observer's terms; the dual placement would talk about rank(B) = 0.
+        return Err(Error::InvalidArgument {
+            what: "C",
+            value: "0".to_string(),
+            reason:
+                "the output matrix is zero: the output sees no mode, so no observer gain can move any pole"
+                    .to_string(),
+        });
+    }
     let (k, mut report) = place(&a.transpose(), &pair_c.transpose(), poles, options).map_err(dual_error)?;
     let domain = domain_of(model);
+    // The error dynamics as computed (not as requested): warn when they are not stable.
+    let unstable_achieved: Vec<Complex<f64>> =
+        report.achieved.iter().copied().filter(|p| !domain.is_stable(*p)).collect();
+    if !unstable_achieved.is_empty() && poles.iter().all(|p| domain.is_stable(*p)) {
+        report.warnings.push(format!(
+            "the achieved error dynamics ({}) are not stable: {}; the estimation error will not converge",
+            if form == ObserverForm::Current { "(I - M C) Ad" } else { "A - L C" },
+            format_poles(&unstable_achieved)
+        ));
+    }
     let unstable: Vec<Complex<f64>> = poles.iter().copied().filter(|p| !domain.is_stable(*p)).collect();
     if !unstable.is_empty() {
         report.warnings.push(format!(
@@ -102,7 +122,8 @@ pub fn domain_of(model: &Model) -> TimeDomain {
 /// # Errors
 /// [`Error::InvalidArgument`] unless `factor` is finite and positive, or when a discrete
 /// negative-real pole would map to an unpaired complex value (non-integer `factor`);
-/// [`Error::NonFinitePole`] for NaN/inf poles.
+/// [`Error::NonFinitePole`] for NaN/inf poles; [`Error::Overflow`] when a mapped pole is beyond the
+/// range of `f64` (`faster_poles([-10], 1e308)`).
 ///
 /// # Examples
 /// ```
@@ -120,7 +141,7 @@ pub fn faster_poles(poles: &[Complex<f64>], factor: f64, domain: TimeDomain) -> 
             reason: "must be positive and finite".to_string(),
         });
     }
-    poles
+    let out: Vec<Complex<f64>> = poles
         .iter()
         .map(|&p| match domain {
             TimeDomain::Continuous => Ok(p * factor),
@@ -141,7 +162,11 @@ pub fn faster_poles(poles: &[Complex<f64>], factor: f64, domain: TimeDomain) -> 
                 Ok(Complex::from_polar(p.norm().powf(factor), p.arg() * factor))
             }
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    if out.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        return Err(Error::Overflow { what: "the faster poles (pole times factor, or z^factor)" });
+    }
+    Ok(out)
 }
 
 /// A deadbeat discrete observer: all error-dynamics poles at zero, so the error vanishes in at
