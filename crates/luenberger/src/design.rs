@@ -6,6 +6,15 @@ use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 
+mod kalman;
+mod lqr;
+mod riccati;
+mod tuning;
+pub use self::kalman::*;
+pub use self::lqr::*;
+pub use self::riccati::*;
+pub use self::tuning::*;
+
 /// A model in either time domain, for designs that accept both.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "domain", rename_all = "snake_case")]
@@ -77,6 +86,10 @@ pub enum PlacementMethod {
     Schur,
     /// Ackermann's formula: single input only, numerically poor, kept as a test oracle.
     Ackermann,
+    /// Not a placement: the gain came from a Riccati equation (LQR, Kalman; see
+    /// [`crate::design::dare`]); `requested` and `achieved` in the report are the optimal poles. Refused by
+    /// [`crate::place`].
+    Riccati,
 }
 
 /// What a pole placement achieved, next to the gain. A status, not an error.

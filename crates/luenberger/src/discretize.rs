@@ -36,6 +36,9 @@
 //! * G. F. Franklin, J. D. Powell, M. L. Workman, *Digital Control of Dynamic Systems*, 3rd ed.,
 //!   Addison-Wesley 1998, ch. 4 and 6 (ZOH, FOH/triangle hold, Tustin with prewarping).
 
+mod noise;
+pub use self::noise::*;
+
 use crate::error::{Error, Result};
 use crate::expm::{expm, expm_block_top};
 use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};

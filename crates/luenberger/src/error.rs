@@ -181,6 +181,38 @@ pub enum Error {
         /// What was being computed.
         what: &'static str,
     },
+    /// A weight or covariance that must be symmetric positive definite is not (e.g. the input
+    /// weight `R` of an LQR or the measurement-noise covariance `V` of a Kalman filter).
+    #[error("{what} must be symmetric positive definite; its smallest eigenvalue is {min_eigenvalue:e} (largest {max_eigenvalue:e})")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: &'static str,
+        /// Its smallest eigenvalue (≤ the singularity threshold, or negative).
+        min_eigenvalue: f64,
+        /// Its largest eigenvalue, for scale.
+        max_eigenvalue: f64,
+    },
+    /// A Riccati equation has no stabilizing solution because of one mode of `A`.
+    #[error("{equation} has no stabilizing solution: mode {mode} {reason} (PBH smallest singular value {sigma_min:e})")]
+    RiccatiMode {
+        /// The equation, e.g. `"DARE (discrete LQR)"`.
+        equation: &'static str,
+        /// The offending eigenvalue of `A` (after removing the cross term).
+        mode: Complex<f64>,
+        /// Why this mode prevents a stabilizing solution, in words.
+        reason: &'static str,
+        /// The PBH singular value that shows it.
+        sigma_min: f64,
+    },
+    /// A Riccati equation has no stabilizing solution and no single mode explains it (e.g. a
+    /// Hamiltonian eigenvalue on the stability boundary).
+    #[error("{equation} has no stabilizing solution: {detail}")]
+    NoStabilizingSolution {
+        /// The equation.
+        equation: &'static str,
+        /// What was observed.
+        detail: String,
+    },
     /// The no_std runtime refused the deployed data (see `deploy`).
     #[error("runtime construction failed: {0}")]
     Runtime(luenberger_runtime::RuntimeError),

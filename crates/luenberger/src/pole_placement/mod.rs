@@ -29,6 +29,7 @@
 pub mod ackermann;
 mod assignment;
 mod eigenvectors;
+pub(crate) use eigenvectors::eigenvector_condition;
 pub mod robust;
 pub mod schur;
 mod swap;
@@ -452,6 +453,14 @@ pub fn place(
         PlacementMethod::Robust | PlacementMethod::Auto => robust::place_robust(a, &basis, &items, options),
         PlacementMethod::Schur => schur::place_schur(a, b, &items, options),
         PlacementMethod::Ackermann => ackermann::place_ackermann(a, b, &items),
+        PlacementMethod::Riccati => {
+            return Err(Error::InvalidArgument {
+                what: "method",
+                value: "riccati".to_string(),
+                reason: "a Riccati gain is not a pole placement: use design::lqr or design::kalman"
+                    .to_string(),
+            })
+        }
     };
     let outcome = match outcome {
         Ok(o) => o,
