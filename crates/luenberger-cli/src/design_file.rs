@@ -78,6 +78,12 @@ pub struct DesignFile {
     /// Controller section, read by the `design` subcommands.
     #[allow(dead_code)]
     pub controller: Option<toml::Value>,
+    /// `[kalman]` section (noise model), read by `design` and `tune` (commands/tune.rs).
+    pub kalman: Option<toml::Value>,
+    /// `[lqr]` section (weights), read by `design` and `tune` (commands/tune.rs).
+    pub lqr: Option<toml::Value>,
+    /// `[tune]` section (sweep settings), read by `tune` (commands/tune.rs).
+    pub tune: Option<toml::Value>,
     /// Where the file was read from.
     pub source: PathBuf,
     /// The file's text, for locating fields in later errors.
@@ -99,6 +105,12 @@ struct Typed<S> {
     observer: Option<toml::Value>,
     #[serde(default)]
     controller: Option<toml::Value>,
+    #[serde(default)]
+    kalman: Option<toml::Value>,
+    #[serde(default)]
+    lqr: Option<toml::Value>,
+    #[serde(default)]
+    tune: Option<toml::Value>,
 }
 
 /// Only `model.kind`, read first to pick the section's type.
@@ -323,6 +335,9 @@ pub fn parse(path: &Path, text: &str) -> Result<DesignFile, FileError> {
             discretize: t.discretize,
             observer: t.observer,
             controller: t.controller,
+            kalman: t.kalman,
+            lqr: t.lqr,
+            tune: t.tune,
             source: path.to_path_buf(),
             text: text.to_string(),
         }

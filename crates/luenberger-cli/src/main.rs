@@ -31,6 +31,9 @@ enum Command {
     Design(commands::design::DesignArgs),
     /// Linearize a URDF robot at an operating point: A, B, C in deviation coordinates.
     Linearize(commands::linearize::LinearizeArgs),
+    /// Sweep the observer speed factor N: steps to converge and velocity noise per N, next to the
+    /// Kalman gain, from the [kalman], [controller]/[lqr] and [tune] sections.
+    Tune(commands::tune::TuneArgs),
 }
 
 /// Everything a subcommand can fail with, mapped to an exit status.
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Discretize(args) => commands::discretize::run(args),
         Command::Design(args) => commands::design::run(args),
         Command::Linearize(args) => commands::linearize::run(args),
+        Command::Tune(args) => commands::tune::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

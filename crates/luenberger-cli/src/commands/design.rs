@@ -62,6 +62,9 @@ pub struct DesignOutput {
     pub observer: Option<ObserverDesign>,
     /// The separation check, when both are designed.
     pub separation: Option<SeparationReport>,
+    /// The `[lqr]` and `[kalman]` results (commands/tune.rs), when the file has those sections.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub riccati: Option<crate::commands::tune::RiccatiSections>,
 }
 
 /// One section's pole specification, parsed.
@@ -219,6 +222,9 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         return Ok(());
     }
     print_human(&out);
+    if let Some(r) = &out.riccati {
+        crate::commands::tune::print_sections(r);
+    }
     Ok(())
 }
 
@@ -229,11 +235,11 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
 pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliError> {
     let ctrl = section(file, "controller", &file.controller)?;
     let obs = section(file, "observer", &file.observer)?;
-    if ctrl.is_none() && obs.is_none() {
+    if ctrl.is_none() && obs.is_none() && file.lqr.is_none() && file.kalman.is_none() {
         return Err(CliError::File(file.error(
             "",
             "observer",
-            "the design file needs an [observer] or [controller] section",
+            "the design file needs an [observer], [controller], [lqr] or [kalman] section",
         )));
     }
     let model = match file.discrete_model(None)? {
@@ -321,6 +327,7 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
         (Some(k), Some(l)) => Some(separation(k, l, tolerance)?),
         _ => None,
     };
+    let riccati = crate::commands::tune::design_sections(file, &model, controller.as_ref(), tolerance)?;
     Ok(DesignOutput {
         name: file.name.clone(),
         domain: if ts.is_some() { "discrete" } else { "continuous" },
@@ -328,6 +335,7 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
         controller,
         observer,
         separation,
+        riccati,
     })
 }
 
