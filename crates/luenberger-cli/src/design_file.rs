@@ -75,6 +75,12 @@ pub struct DesignFile {
     pub observer: Option<ObserverSpec>,
     /// The `[controller]` section, read by `design`.
     pub controller: Option<ControllerSpec>,
+    /// `[kalman]` section (noise model), read by `design` and `tune` (commands/tune.rs).
+    pub kalman: Option<toml::Value>,
+    /// `[lqr]` section (weights), read by `design` and `tune` (commands/tune.rs).
+    pub lqr: Option<toml::Value>,
+    /// `[tune]` section (sweep settings), read by `tune` (commands/tune.rs).
+    pub tune: Option<toml::Value>,
     /// Where the file was read from.
     pub source: PathBuf,
     /// The file's text, for locating fields in later errors.
@@ -96,6 +102,12 @@ struct Typed<S> {
     observer: Option<ObserverSpec>,
     #[serde(default)]
     controller: Option<ControllerSpec>,
+    #[serde(default)]
+    kalman: Option<toml::Value>,
+    #[serde(default)]
+    lqr: Option<toml::Value>,
+    #[serde(default)]
+    tune: Option<toml::Value>,
 }
 
 /// The `[controller]` section (see `commands/design.rs` for its meaning). Typed here, so that every
@@ -434,6 +446,9 @@ pub fn parse(path: &Path, text: &str) -> Result<DesignFile, FileError> {
             discretize: t.discretize,
             observer: t.observer,
             controller: t.controller,
+            kalman: t.kalman,
+            lqr: t.lqr,
+            tune: t.tune,
             source: path.to_path_buf(),
             text: text.to_string(),
         }

@@ -1,17 +1,26 @@
 //! Stage 4, design: pole placement (robust, Schur, Ackermann), observer gains by duality
-//! (predictor and current forms), state feedback and reduced-order observers, and the design
+//! (predictor and current forms), state feedback and reduced-order observers, Riccati equations
+//! (DARE/CARE), LQR, steady-state Kalman gains and the speed/noise tuning sweep, and the design
 //! results as plain data. The runtime crate consumes these results through one checked
 //! conversion ([`crate::deploy`]).
 
+mod kalman;
+mod lqr;
 pub(crate) mod observer;
 pub(crate) mod pole_placement;
 pub(crate) mod reduced_order;
+mod riccati;
 pub(crate) mod state_feedback;
+mod tuning;
 
+pub use self::kalman::*;
+pub use self::lqr::*;
 pub use self::observer::*;
 pub use self::pole_placement::*;
 pub use self::reduced_order::*;
+pub use self::riccati::*;
 pub use self::state_feedback::*;
+pub use self::tuning::*;
 
 use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
 use nalgebra::{Complex, DMatrix};
@@ -88,6 +97,10 @@ pub enum PlacementMethod {
     Schur,
     /// Ackermann's formula: single input only, numerically poor, kept as a test oracle.
     Ackermann,
+    /// Not a placement: the gain came from a Riccati equation (LQR, Kalman; see
+    /// [`crate::design::dare`]); `requested` and `achieved` in the report are the optimal poles. Refused by
+    /// [`crate::place`].
+    Riccati,
 }
 
 /// What a pole placement achieved, next to the gain. A status, not an error.

@@ -37,8 +37,10 @@
 //!   Addison-Wesley 1998, ch. 4 and 6 (ZOH, FOH/triangle hold, Tustin with prewarping).
 
 pub(crate) mod expm;
+mod noise;
 
 pub use self::expm::*;
+pub use self::noise::*;
 
 use self::expm::expm_block_top;
 use crate::error::{Error, Result};

@@ -255,7 +255,6 @@ pub fn pbh_sigma_min(a: &DMatrix<f64>, c: &DMatrix<f64>, lambda: Complex<f64>) -
 ///
 /// # Errors
 /// [`Error::NoConvergence`] if the fallback also fails.
-#[cfg(test)]
 pub fn eigenvalues_only(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
     eigenvalues_with_hints(a, &[])
 }
