@@ -31,6 +31,9 @@ enum Command {
     Design(commands::design::DesignArgs),
     /// Linearize a URDF robot at an operating point: A, B, C in deviation coordinates.
     Linearize(commands::linearize::LinearizeArgs),
+    /// Observer (and controller) source code in C++, C, Java, Python, MATLAB/Octave, Wolfram
+    /// Language and Rust, each with a self-test.
+    Generate(commands::generate::GenerateArgs),
 }
 
 /// Everything a subcommand can fail with, mapped to an exit status.
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Discretize(args) => commands::discretize::run(args),
         Command::Design(args) => commands::design::run(args),
         Command::Linearize(args) => commands::linearize::run(args),
+        Command::Generate(args) => commands::generate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

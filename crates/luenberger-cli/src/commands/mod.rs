@@ -3,4 +3,5 @@
 pub mod analyze;
 pub mod design;
 pub mod discretize;
+pub mod generate;
 pub mod linearize;
