@@ -172,7 +172,7 @@ fn context(spec: &Spec, lang: Language, precision: Precision) -> Value {
         "y_min": spec.faults.y_min.as_ref().map(|x| v(x)),
         "y_max": spec.faults.y_max.as_ref().map(|x| v(x)),
         "gate": spec.faults.gate.map(|g| literal(g, lang, lit_single)),
-        "test": selftest_context(test, lang, lit_single),
+        "test": selftest_context(test, lang, single),
         "zero": literal(0.0, lang, lit_single),
         "ts": literal(spec.header.ts, lang, false),
         "form_name": match spec.form { Form::Predictor => "Predictor", Form::Current => "Current" },
