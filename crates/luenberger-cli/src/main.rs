@@ -34,6 +34,9 @@ enum Command {
     /// Observer (and controller) source code in C++, C, Java, Python, MATLAB/Octave, Wolfram
     /// Language and Rust, each with a self-test.
     Generate(commands::generate::GenerateArgs),
+    /// The lesson's 2-DOF arm, built in: design report, convergence experiment, and the generated
+    /// code in all seven languages in ./luenberger-demo/.
+    Demo(commands::demo::DemoArgs),
 }
 
 /// Everything a subcommand can fail with, mapped to an exit status.
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Command::Design(args) => commands::design::run(args),
         Command::Linearize(args) => commands::linearize::run(args),
         Command::Generate(args) => commands::generate::run(args),
+        Command::Demo(args) => commands::demo::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,7 @@
 //! One module per subcommand; each exposes `run(args) -> Result<(), CliError>`.
 
 pub mod analyze;
+pub mod demo;
 pub mod design;
 pub mod discretize;
 pub mod generate;
