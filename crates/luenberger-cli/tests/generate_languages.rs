@@ -203,7 +203,7 @@ fn missing(lang: &str) -> Option<String> {
         "c" => have("cc", &["--version"]),
         "cpp" => have("c++", &["--version"]) && Path::new("/usr/include/eigen3/Eigen/Dense").exists(),
         "java" => have("javac", &["-version"]) && Path::new(EJML_CORE).exists(),
-        "python" => have("python3", &["-c", "import numpy"]),
+        "python" => have(&python(), &["-c", "import numpy"]),
         "matlab" => have("octave", &["--version"]),
         "wolfram" => have(&mathics(), &["--version"]),
         "rust" => have("cargo", &["--version"]),
@@ -215,6 +215,11 @@ fn missing(lang: &str) -> Option<String> {
 const EJML_CORE: &str = "/usr/share/java/ejml-core.jar";
 const EJML_CP: &str =
     "/usr/share/java/ejml-core.jar:/usr/share/java/ejml-ddense.jar:/usr/share/java/ejml-fdense.jar";
+
+/// The Python with numpy: `$LUENBERGER_PYTHON`, else `python3` on the PATH.
+fn python() -> String {
+    std::env::var("LUENBERGER_PYTHON").unwrap_or_else(|_| "python3".to_string())
+}
 
 /// The Mathics3 interpreter: `$LUENBERGER_MATHICS`, else `mathics` on the PATH.
 fn mathics() -> String {
@@ -284,7 +289,7 @@ fn run_language(lang: &str, dir: &Path, s: &Spec) -> String {
             let cp = format!("{EJML_CP}:.");
             sh(dir, "java", &["-cp", &cp, &format!("{}SelfTest", s.names.camel)])
         }
-        "python" => sh(dir, "python3", &[&format!("{n}_observer.py")]),
+        "python" => sh(dir, &python(), &[&format!("{n}_observer.py")]),
         "matlab" => sh(
             dir,
             "octave",

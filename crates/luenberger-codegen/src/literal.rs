@@ -69,6 +69,9 @@ mod tests {
         for &x in &[0.1, 1.0 / 3.0, -2.5e-7, 1e300, 123456789.0123, 5e-324, -0.0] {
             let t = literal(x, Language::Python, false);
             assert_eq!(t.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{t}");
+            if x.abs() > f32::MAX as f64 {
+                continue;
+            }
             let s = literal(x, Language::C, true);
             let back: f32 = s.trim_end_matches('f').parse().unwrap();
             assert_eq!(back.to_bits(), (x as f32).to_bits(), "{s}");

@@ -199,6 +199,23 @@ pub fn generate(
             ),
         });
     }
+    if precision == Precision::F32 {
+        let mut all = spec
+            .a
+            .iter()
+            .chain(&spec.b)
+            .chain(&spec.gain)
+            .chain(&spec.f)
+            .chain(&spec.g)
+            .chain(&spec.r)
+            .flatten();
+        if all.any(|x| x.abs() > f32::MAX as f64) {
+            return Err(CodegenError::Unsupported {
+                what: "--scalar f32",
+                reason: "a stored matrix entry overflows f32; generate f64".into(),
+            });
+        }
+    }
     let mut env = Environment::new();
     env.set_undefined_behavior(UndefinedBehavior::Strict);
     env.set_trim_blocks(true);
