@@ -81,6 +81,8 @@ pub struct DesignFile {
     pub lqr: Option<toml::Value>,
     /// `[tune]` section (sweep settings), read by `tune` (commands/tune.rs).
     pub tune: Option<toml::Value>,
+    /// Deployment section (saturation, measurement checks), read by `generate` and `demo`.
+    pub deploy: Option<toml::Value>,
     /// Where the file was read from.
     pub source: PathBuf,
     /// The file's text, for locating fields in later errors.
@@ -108,6 +110,8 @@ struct Typed<S> {
     lqr: Option<toml::Value>,
     #[serde(default)]
     tune: Option<toml::Value>,
+    #[serde(default)]
+    deploy: Option<toml::Value>,
 }
 
 /// The `[controller]` section (see `commands/design.rs` for its meaning). Typed here, so that every
@@ -449,6 +453,7 @@ pub fn parse(path: &Path, text: &str) -> Result<DesignFile, FileError> {
             kalman: t.kalman,
             lqr: t.lqr,
             tune: t.tune,
+            deploy: t.deploy,
             source: path.to_path_buf(),
             text: text.to_string(),
         }

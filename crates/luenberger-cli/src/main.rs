@@ -52,6 +52,12 @@ enum Command {
     /// Sweep the observer speed factor N: steps to converge and velocity noise per N, next to the
     /// Kalman gain, from the [kalman], [controller]/[lqr] and [tune] sections.
     Tune(commands::tune::TuneArgs),
+    /// Observer (and controller) source code in C++, C, Java, Python, MATLAB/Octave, Wolfram
+    /// Language and Rust, each with a self-test.
+    Generate(commands::generate::GenerateArgs),
+    /// The lesson's 2-DOF arm, built in: design report, convergence experiment, and the generated
+    /// code in all seven languages in ./luenberger-demo/.
+    Demo(commands::demo::DemoArgs),
 }
 
 /// Everything a subcommand can fail with, mapped to an exit status.
@@ -87,6 +93,8 @@ fn main() -> ExitCode {
         Command::Design(args) => commands::design::run(args),
         Command::Linearize(args) => commands::linearize::run(args),
         Command::Tune(args) => commands::tune::run(args),
+        Command::Generate(args) => commands::generate::run(args),
+        Command::Demo(args) => commands::demo::run(args),
     };
     match output::finish() {
         Ok(()) => {}
