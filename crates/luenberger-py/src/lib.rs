@@ -42,7 +42,7 @@ fn to_py<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Out2<'py> {
 /// The runtime observer (`luenberger-runtime`), driven from Python.
 #[pyclass(name = "_RuntimeObserver", module = "luenberger._core")]
 struct RuntimeObserver {
-    inner: Box<dyn observer::DynObserver>,
+    inner: Box<dyn observer::StepObserver>,
     nx: usize,
     nu: usize,
     ny: usize,
@@ -61,7 +61,7 @@ fn check_len(what: &str, v: &[f64], n: usize) -> PyResult<()> {
 #[pymethods]
 impl RuntimeObserver {
     #[new]
-    #[pyo3(signature = (a, b, c, d, gain, form, x0, u0, y0))]
+    #[pyo3(signature = (a, b, c, d, gain, form, x0, u0, y0, kernel = "auto"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         a: Array2<'_>,
@@ -73,6 +73,7 @@ impl RuntimeObserver {
         x0: Option<PyReadonlyArray1<'_, f64>>,
         u0: Option<PyReadonlyArray1<'_, f64>>,
         y0: Option<PyReadonlyArray1<'_, f64>>,
+        kernel: &str,
     ) -> PyResult<Self> {
         let sys = ContinuousStateSpace::new(mat(&a), mat(&b), mat(&c), d.as_ref().map(mat)).map_err(err)?;
         let (nx, nu, ny) = (sys.states(), sys.inputs(), sys.outputs());
@@ -106,14 +107,22 @@ impl RuntimeObserver {
             u0: &u0,
             y0: &y0,
         };
-        let inner = observer::make(&parts)
-            .ok_or_else(|| {
+        let inner = match kernel {
+            "auto" => observer::make(&parts),
+            "dynamic" => observer::build_dyn(&parts),
+            "fixed" => observer::compiled(&parts).ok_or_else(|| {
                 LuenbergerError::new_err(format!(
-                    "no runtime observer is compiled for {nx} states, {nu} inputs, {ny} outputs; supported: {}",
-                    observer::SUPPORTED
+                    "no fixed-size runtime observer is compiled for {nx} states, {nu} inputs, {ny} outputs; \
+                     use kernel=\"auto\" or \"dynamic\""
                 ))
-            })?
-            .map_err(|e| LuenbergerError::new_err(e.to_string()))?;
+            })?,
+            other => {
+                return Err(LuenbergerError::new_err(format!(
+                    "unknown kernel `{other}`; expected one of: auto, fixed, dynamic"
+                )))
+            }
+        }
+        .map_err(|e| LuenbergerError::new_err(e.to_string()))?;
         Ok(RuntimeObserver { inner, nx, nu, ny })
     }
 

@@ -1,13 +1,15 @@
 //! The Python `Observer`: the no_std runtime's `Observer<f64, NX, NU, NY>` itself for the sizes
-//! robots use, so Python runs the same arithmetic as the deployed loop bit for bit. Sizes outside
-//! the compiled set are refused with a message listing them (monomorphizing every size would
-//! make the extension huge).
+//! robots use, and the runtime's run-time-sized `DynObserver<f64>` for every other size (it
+//! allocates once at construction and runs the same step over slices, bit for bit the same
+//! arithmetic), so Python runs the deployed loop's arithmetic at any size.
 
 use luenberger::DMatrix;
-use luenberger_runtime::{Form, LinearModel, Observer, OperatingPoint, RuntimeError};
+use luenberger_runtime::{
+    DynModel, DynOperatingPoint, Form, LinearModel, Observer, OperatingPoint, RuntimeError,
+};
 
 /// Object-safe face of `Observer<f64, NX, NU, NY>` over slices (lengths checked by the caller).
-pub trait DynObserver: Send + Sync {
+pub trait StepObserver: Send + Sync {
     fn update(&mut self, y: &[f64], u: &[f64]);
     fn predict(&mut self, u: &[f64]);
     fn correct(&mut self, y: &[f64]);
@@ -31,7 +33,7 @@ fn grid<const R: usize, const C: usize>(m: &DMatrix<f64>) -> [[f64; C]; R] {
     out
 }
 
-impl<const NX: usize, const NU: usize, const NY: usize> DynObserver for Observer<f64, NX, NU, NY> {
+impl<const NX: usize, const NU: usize, const NY: usize> StepObserver for Observer<f64, NX, NU, NY> {
     fn update(&mut self, y: &[f64], u: &[f64]) {
         Observer::update(self, &arr(y), &arr(u));
     }
@@ -49,6 +51,40 @@ impl<const NX: usize, const NU: usize, const NY: usize> DynObserver for Observer
     }
 }
 
+impl StepObserver for luenberger_runtime::DynObserver<f64> {
+    fn update(&mut self, y: &[f64], u: &[f64]) {
+        luenberger_runtime::DynObserver::update(self, y, u);
+    }
+    fn predict(&mut self, u: &[f64]) {
+        luenberger_runtime::DynObserver::predict(self, u);
+    }
+    fn correct(&mut self, y: &[f64]) {
+        luenberger_runtime::DynObserver::correct(self, y);
+    }
+    fn estimate(&self) -> Vec<f64> {
+        luenberger_runtime::DynObserver::estimate(self).to_vec()
+    }
+    fn reset(&mut self, xhat0: &[f64]) {
+        // Lengths are checked by the caller and values by the Python layer; a refusal leaves the
+        // estimate unchanged, as the fixed-size reset of finite data never refuses.
+        let _ = luenberger_runtime::DynObserver::reset(self, xhat0);
+    }
+}
+
+/// Row-major copy of a matrix, the run-time-sized runtime's storage order.
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    m.transpose().as_slice().to_vec()
+}
+
+/// The run-time-sized runtime observer, for sizes without a compiled kernel.
+pub fn build_dyn(p: &Parts<'_>) -> Result<Box<dyn StepObserver>, RuntimeError> {
+    let (a, b, c, d, l) = (row_major(p.a), row_major(p.b), row_major(p.c), row_major(p.d), row_major(p.gain));
+    let model = DynModel { nx: p.a.nrows(), nu: p.b.ncols(), ny: p.c.nrows(), a: &a, b: &b, c: &c, d: &d };
+    let drift = vec![0.0; p.a.nrows()];
+    let op = DynOperatingPoint { x: p.x0, u: p.u0, y: p.y0, drift: &drift };
+    Ok(Box::new(luenberger_runtime::DynObserver::<f64>::try_new(p.form, &model, &l, Some(&op))?))
+}
+
 /// Everything needed to build an observer, already validated by the design crate's types.
 pub struct Parts<'a> {
     pub form: Form,
@@ -64,7 +100,7 @@ pub struct Parts<'a> {
 
 fn build<const NX: usize, const NU: usize, const NY: usize>(
     p: &Parts<'_>,
-) -> Result<Box<dyn DynObserver>, RuntimeError> {
+) -> Result<Box<dyn StepObserver>, RuntimeError> {
     let model = LinearModel::<f64, NX, NU, NY> { a: grid(p.a), b: grid(p.b), c: grid(p.c), d: grid(p.d) };
     let op = OperatingPoint::<f64, NX, NU, NY> { x: arr(p.x0), u: arr(p.u0), y: arr(p.y0), drift: [0.0; NX] };
     let l: [[f64; NY]; NX] = grid(p.gain);
@@ -80,12 +116,15 @@ macro_rules! sizes {
     };
 }
 
-/// The sizes compiled in, for the error message.
-pub const SUPPORTED: &str = "n <= 4 states with up to 4 inputs and 4 outputs, and robot sizes \
-(2k states, k inputs, k outputs) for k = 1..7";
+/// Builds the runtime observer for the model's sizes: the compiled fixed-size kernel where one
+/// exists (n <= 4 states with up to 4 inputs and 4 outputs, and robot sizes 2k/k/k for k = 1..7),
+/// the run-time-sized one otherwise.
+pub fn make(p: &Parts<'_>) -> Result<Box<dyn StepObserver>, RuntimeError> {
+    compiled(p).unwrap_or_else(|| build_dyn(p))
+}
 
-/// Builds the runtime observer for the model's sizes, or `None` when the size is not compiled in.
-pub fn make(p: &Parts<'_>) -> Option<Result<Box<dyn DynObserver>, RuntimeError>> {
+/// The compiled fixed-size observer, or `None` when the size is not compiled in.
+pub fn compiled(p: &Parts<'_>) -> Option<Result<Box<dyn StepObserver>, RuntimeError>> {
     let (n, m, q) = (p.a.nrows(), p.b.ncols(), p.c.nrows());
     sizes!(p, n, m, q;
         (1, 1, 1), (1, 1, 2), (1, 1, 3), (1, 1, 4), (1, 2, 1), (1, 2, 2), (1, 2, 3), (1, 2, 4),

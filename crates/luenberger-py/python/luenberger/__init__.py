@@ -581,9 +581,11 @@ class Observer:
     * ``form="current"``: ``update(y[k], u[k])`` computes ``xbar = Ad xhat[k-1] + Bd u[k-1]``, then
       ``xhat[k] = xbar + M (y[k] - C xbar - D u[k])`` (error dynamics ``(I - M C) Ad``).
 
-    The arithmetic is the runtime's, bit for bit (the same Rust code runs), for ``n <= 4`` states
-    with up to 4 inputs and outputs and for robot sizes ``(2k, k, k)``, ``k = 1..7``; other sizes
-    raise :class:`LuenbergerError`.
+    The arithmetic is the runtime's, bit for bit (the same Rust code runs), at any size:
+    ``kernel="auto"`` (the default) uses the compiled fixed-size kernel where one exists (``n <= 4``
+    states with up to 4 inputs and outputs, and robot sizes ``(2k, k, k)``, ``k = 1..7``) and the
+    runtime's run-time-sized observer otherwise (it allocates once here, never in a step);
+    ``kernel="fixed"`` or ``"dynamic"`` forces one of them.
 
     Examples
     --------
@@ -597,13 +599,16 @@ class Observer:
     [-9634.0, -10402.0, -11170.0]
     """
 
-    def __init__(self, A, B, C, L, D=None, form: str = "predictor", x0=None, u0=None, y0=None):
+    def __init__(self, A, B, C, L, D=None, form: str = "predictor", x0=None, u0=None, y0=None,
+                 kernel: str = "auto"):
         if not isinstance(form, str):
             raise LuenbergerError(f"form must be 'predictor' or 'current', got {form!r}")
+        if not isinstance(kernel, str):
+            raise LuenbergerError(f"kernel must be 'auto', 'fixed' or 'dynamic', got {kernel!r}")
         self._inner = _core._RuntimeObserver(
             matrix(A, "A"), matrix(B, "B", vector_as="column"), matrix(C, "C"), optional_matrix(D, "D"),
             matrix(L, "L", vector_as="column"), form, _optional_vector(x0, "x0"), _optional_vector(u0, "u0"),
-            _optional_vector(y0, "y0"))
+            _optional_vector(y0, "y0"), kernel)
         self.form = form
 
     def update(self, y, u) -> None:
