@@ -30,6 +30,7 @@ fn method_name(m: PlacementMethod) -> &'static str {
         PlacementMethod::Robust => "robust",
         PlacementMethod::Schur => "schur",
         PlacementMethod::Ackermann => "ackermann",
+        PlacementMethod::Riccati => "riccati",
     }
 }
 
