@@ -78,6 +78,8 @@ pub struct DesignFile {
     /// Controller section, read by the `design` subcommands.
     #[allow(dead_code)]
     pub controller: Option<toml::Value>,
+    /// Simulation section, read by `simulate` (parsed in `commands/simulate.rs`).
+    pub simulate: Option<toml::Value>,
     /// Where the file was read from.
     pub source: PathBuf,
     /// The file's text, for locating fields in later errors.
@@ -99,6 +101,8 @@ struct Typed<S> {
     observer: Option<toml::Value>,
     #[serde(default)]
     controller: Option<toml::Value>,
+    #[serde(default)]
+    simulate: Option<toml::Value>,
 }
 
 /// Only `model.kind`, read first to pick the section's type.
@@ -323,6 +327,7 @@ pub fn parse(path: &Path, text: &str) -> Result<DesignFile, FileError> {
             discretize: t.discretize,
             observer: t.observer,
             controller: t.controller,
+            simulate: t.simulate,
             source: path.to_path_buf(),
             text: text.to_string(),
         }

@@ -6,6 +6,7 @@
 
 mod commands;
 mod design_file;
+mod plot;
 mod report;
 
 use clap::{Parser, Subcommand};
@@ -31,6 +32,9 @@ enum Command {
     Design(commands::design::DesignArgs),
     /// Linearize a URDF robot at an operating point: A, B, C in deviation coordinates.
     Linearize(commands::linearize::LinearizeArgs),
+    /// Run the designs in the deployed runtime against the plant (the nonlinear arm for URDF
+    /// models) from the [simulate] section: metrics, CSV, JSON and plots.
+    Simulate(commands::simulate::SimulateArgs),
 }
 
 /// Everything a subcommand can fail with, mapped to an exit status.
@@ -65,6 +69,7 @@ fn main() -> ExitCode {
         Command::Discretize(args) => commands::discretize::run(args),
         Command::Design(args) => commands::design::run(args),
         Command::Linearize(args) => commands::linearize::run(args),
+        Command::Simulate(args) => commands::simulate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -181,6 +181,9 @@ pub enum Error {
         /// What was being computed.
         what: &'static str,
     },
+    /// A simulated plant failed (e.g. a robot plant hit a singular inertia); see `verify`.
+    #[error("the simulated plant failed: {0}")]
+    Plant(String),
     /// The no_std runtime refused the deployed data (see `deploy`).
     #[error("runtime construction failed: {0}")]
     Runtime(luenberger_runtime::RuntimeError),

@@ -9,7 +9,6 @@
 //! `x̂[k+1] = Ad x̂[k] + Bd u[k] + L (y[k] − C x̂[k] − D u[k])`; joint-space state order `[q; q̇]`.
 #![deny(missing_docs)]
 
-pub mod closed_loop;
 pub mod deploy;
 pub mod design;
 pub mod discretize;
@@ -24,12 +23,11 @@ pub mod observer;
 pub mod pole_placement;
 pub mod reduced_order;
 pub mod serde_rows;
-pub mod simulate;
 pub mod state_feedback;
 pub mod state_space;
 pub mod validate;
+pub mod verify;
 
-pub use closed_loop::{separation, SeparationReport};
 pub use design::{
     Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport, StateFeedbackDesign,
 };
@@ -40,3 +38,7 @@ pub use observer::{deadbeat_observer, faster_poles, observer_gain};
 pub use pole_placement::{place, PlaceOptions};
 pub use state_feedback::state_feedback;
 pub use state_space::{ContinuousStateSpace, DiscreteStateSpace, OperatingPoint};
+pub use verify::{
+    mismatch_sweep, separation, simulate_observer, simulate_plant, simulate_reduced_observer, Encoder,
+    Metrics, Mismatch, Plant, RunStatus, SeparationReport, SimulationOptions, SimulationReport, SweepReport,
+};

@@ -10,7 +10,7 @@ use nalgebra::Complex;
 ///
 /// Convention: `u = −K x`. When to use: the controller half of an observer-based controller;
 /// pair it with [`crate::observer::observer_gain`] and check the loop with
-/// [`crate::closed_loop::separation`]. Requested poles outside the stable region are allowed and
+/// [`crate::separation`]. Requested poles outside the stable region are allowed and
 /// warned.
 ///
 /// # Errors

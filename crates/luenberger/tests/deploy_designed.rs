@@ -2,7 +2,7 @@
 //! lesson experiment on the deployed observer in both forms, and the closed loop of the deployed
 //! observer-based controller, whose plant + observer poles are the union of the designed ones.
 
-use luenberger::simulate::simulate_observer;
+use luenberger::simulate_observer;
 use luenberger::{
     deploy, linalg, observer_gain, state_feedback, Complex, DiscreteStateSpace, Model, ObserverForm,
     PlaceOptions,

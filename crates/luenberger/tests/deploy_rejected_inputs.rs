@@ -1,7 +1,7 @@
 //! Rejected inputs of `deploy` and `simulate`: continuous models, NaN gains, bad limits,
 //! mismatched designs, wrong vector lengths. Each an error, none a panic.
 
-use luenberger::simulate::simulate_observer;
+use luenberger::simulate_observer;
 use luenberger::{
     deploy, ContinuousStateSpace, DiscreteStateSpace, Error, Model, ObserverDesign, ObserverForm,
     PlacementMethod, PlacementReport, StateFeedbackDesign,

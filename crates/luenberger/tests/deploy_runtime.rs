@@ -2,7 +2,7 @@
 //! with an operating point and drift, f64 and f32), and the conversion rejects wrong sizes.
 //! Model and gain: the lesson's 2-DOF fixture (tools/lesson_observer_fixture.py, scipy).
 
-use luenberger::simulate::simulate_observer;
+use luenberger::simulate_observer;
 use luenberger::{
     deploy, DiscreteStateSpace, Error, Model, ObserverDesign, ObserverForm, OperatingPoint, PlacementMethod,
     PlacementReport, StateFeedbackDesign,

@@ -171,7 +171,7 @@ fn loop_matrix_matches_a_direct_simulation_of_the_observer_equations() {
     let xh = DMatrix::from_column_slice(4, 1, &[-0.4, 0.1, 0.5, -0.9]);
     for form in [ObserverForm::Predictor, ObserverForm::Current] {
         let l = observer_gain(&model, &reals(&[0.1, 0.12, 0.14, 0.16]), form, &o).unwrap();
-        let m = luenberger::closed_loop::augmented_matrix(&k, &l).unwrap();
+        let m = luenberger::verify::augmented_matrix(&k, &l).unwrap();
         let u = -(&k.gain * &xh);
         let x1 = ad * &x + bd * &u;
         let xh1 = match form {

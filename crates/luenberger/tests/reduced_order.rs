@@ -2,7 +2,7 @@
 //! deployed runtime against the design crate's (textbook-form) simulation, and rejected inputs.
 
 use luenberger::reduced_order::{reduced_order_observer, ReducedObserverDesign};
-use luenberger::simulate::simulate_reduced_observer;
+use luenberger::simulate_reduced_observer;
 use luenberger::{deploy, linalg, Complex, DiscreteStateSpace, Error, Model, OperatingPoint, PlaceOptions};
 use nalgebra::{dmatrix, DMatrix, DVector};
 use serde_json::Value;

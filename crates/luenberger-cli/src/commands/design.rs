@@ -25,12 +25,12 @@ use crate::design_file::{self, DesignFile, FileError};
 use crate::report;
 use crate::CliError;
 use clap::Args;
-use luenberger::closed_loop::{separation, SeparationReport};
 use luenberger::pole_placement::TimeDomain;
 use luenberger::{
     faster_poles, observer_gain, state_feedback, Complex, Model, ObserverDesign, ObserverForm, PlaceOptions,
     PlacementMethod, PlacementReport, StateFeedbackDesign,
 };
+use luenberger::{separation, SeparationReport};
 use serde::Serialize;
 use std::path::PathBuf;
 

@@ -4,3 +4,4 @@ pub mod analyze;
 pub mod design;
 pub mod discretize;
 pub mod linearize;
+pub mod simulate;

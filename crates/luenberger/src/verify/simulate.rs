@@ -45,7 +45,7 @@ pub struct ObserverSimulation {
 ///
 /// # Examples
 /// ```
-/// use luenberger::simulate::simulate_observer;
+/// use luenberger::simulate_observer;
 /// use luenberger::{DiscreteStateSpace, Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport};
 /// use nalgebra::{dmatrix, dvector};
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
