@@ -268,7 +268,12 @@ fn separation_of(
                 // No eigenvector found (a defective eigenvalue): the double-root rule.
                 10.0 * perturbation.sqrt() / scale
             };
-            tolerance.max(repeated).max(conditioned)
+            if k > 1 {
+                // A defective (Jordan) eigenvalue has no meaningful κ: the root rule alone.
+                tolerance.max(repeated)
+            } else {
+                tolerance.max(conditioned)
+            }
         })
         .collect();
     let within = mismatch.iter().zip(&allowed).all(|(d, a)| d <= a);
