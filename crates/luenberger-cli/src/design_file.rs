@@ -83,6 +83,8 @@ pub struct DesignFile {
     pub tune: Option<toml::Value>,
     /// Deployment section (saturation, measurement checks), read by `generate` and `demo`.
     pub deploy: Option<toml::Value>,
+    /// Simulation section, read by `simulate` (parsed in `commands/simulate.rs`).
+    pub simulate: Option<toml::Value>,
     /// Where the file was read from.
     pub source: PathBuf,
     /// The file's text, for locating fields in later errors.
@@ -112,6 +114,8 @@ struct Typed<S> {
     tune: Option<toml::Value>,
     #[serde(default)]
     deploy: Option<toml::Value>,
+    #[serde(default)]
+    simulate: Option<toml::Value>,
 }
 
 /// The `[controller]` section (see `commands/design.rs` for its meaning). Typed here, so that every
@@ -454,6 +458,7 @@ pub fn parse(path: &Path, text: &str) -> Result<DesignFile, FileError> {
             lqr: t.lqr,
             tune: t.tune,
             deploy: t.deploy,
+            simulate: t.simulate,
             source: path.to_path_buf(),
             text: text.to_string(),
         }

@@ -24,6 +24,7 @@ mod output;
 
 mod commands;
 mod design_file;
+mod plot;
 mod report;
 
 use clap::{Parser, Subcommand};
@@ -58,6 +59,9 @@ enum Command {
     /// The lesson's 2-DOF arm, built in: design report, convergence experiment, and the generated
     /// code in all seven languages in ./luenberger-demo/.
     Demo(commands::demo::DemoArgs),
+    /// Run the designs in the deployed runtime against the plant (the nonlinear arm for URDF
+    /// models) from the [simulate] section: metrics, CSV, JSON and plots.
+    Simulate(commands::simulate::SimulateArgs),
 }
 
 /// Everything a subcommand can fail with, mapped to an exit status.
@@ -95,6 +99,7 @@ fn main() -> ExitCode {
         Command::Tune(args) => commands::tune::run(args),
         Command::Generate(args) => commands::generate::run(args),
         Command::Demo(args) => commands::demo::run(args),
+        Command::Simulate(args) => commands::simulate::run(args),
     };
     match output::finish() {
         Ok(()) => {}

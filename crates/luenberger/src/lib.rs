@@ -44,8 +44,6 @@ pub(crate) use analysis::gramian;
 pub(crate) use design::{observer, pole_placement, reduced_order};
 #[allow(unused_imports)]
 pub(crate) use model::{domain, state_space};
-#[allow(unused_imports)]
-pub(crate) use verify::{separation as closed_loop, simulate};
 
 pub use analysis::{controllability, ctrb, observability, obsv, AnalysisOptions, PairReport, Staircase};
 pub use design::{
@@ -57,4 +55,7 @@ pub use discretize::{discretize, expm, Method};
 pub use error::{Error, Result};
 pub use model::{ContinuousStateSpace, DiscreteStateSpace, OperatingPoint, TimeDomain};
 pub use nalgebra::{Complex, DMatrix, DVector};
-pub use verify::{separation, simulate_observer, SeparationReport};
+pub use verify::{
+    mismatch_sweep, separation, simulate_observer, simulate_plant, simulate_reduced_observer, Encoder,
+    Metrics, Mismatch, Plant, RunStatus, SeparationReport, SimulationOptions, SimulationReport, SweepReport,
+};

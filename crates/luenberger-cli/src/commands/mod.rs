@@ -6,4 +6,5 @@ pub mod design;
 pub mod discretize;
 pub mod generate;
 pub mod linearize;
+pub mod simulate;
 pub mod tune;
