@@ -72,8 +72,9 @@ def test_error_type_is_a_value_error():
         (lambda: luenberger.place(A4, B4, [-1, -2, -3, -4], dtime=True), "instead of dtime="),
         (lambda: luenberger.c2d(A4, B4, 0.1, bogus=1), "unexpected keyword argument 'bogus'"),
         (lambda: luenberger.Observer(np.eye(2), [[1], [1]], [[1, 0]], [[1], [2], [3]]), "matrix L"),
-        (lambda: luenberger.Observer(np.eye(20), np.ones((20, 1)), np.ones((1, 20)), np.ones((20, 1))),
-         "no runtime observer"),
+        (lambda: luenberger.Observer(np.eye(20), np.ones((20, 1)), np.ones((1, 20)), np.ones((20, 1)),
+                                     kernel="fixed"),
+         "no fixed-size runtime observer"),
     ],
 )
 def test_rejected(call, fragment):
