@@ -1,29 +1,15 @@
 //! Issue 15 through the binary: pole errors and error locations (items 9, 10), conflicting
 //! settings (6), output errors (3), input limits (2), huge entries (1).
 
+mod common;
+use common::{root, run};
+
 use std::io::Read as _;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_luenberger")).args(args).current_dir(root()).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
-
 fn write(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("luenberger-issue15-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
+    common::write_temp("issue15", name, text)
 }
 
 const JOINT: &str = "[model]\nkind = \"joints\"\nd = [1.0]\nb = [5.0]\n";

@@ -1,23 +1,12 @@
 //! `luenberger linearize` and design files with `kind = "urdf"`.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+use common::{root, run};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("..")
-}
+use std::path::PathBuf;
 
 fn robot(file: &str) -> PathBuf {
     root().join("crates/luenberger-robot/tests/data/robots").join(file)
-}
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_luenberger")).args(args).output().expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 const ARM: &str =

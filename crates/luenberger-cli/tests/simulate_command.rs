@@ -2,19 +2,10 @@
 //! plots (SVG and PNG) and CSV written, a blow-up that keeps its partial trajectory, and bad
 //! `[simulate]` values rejected with file, line and field.
 
+mod common;
+use common::{root, run};
+
 use std::path::PathBuf;
-use std::process::Command;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_luenberger")).args(args).current_dir(root()).output().unwrap();
-    let err: String = String::from_utf8_lossy(&out.stderr).into();
-    assert!(!err.contains("panicked"), "panic: {err}");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), err)
-}
 
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("luenberger-simulate-{}-{name}", std::process::id()));

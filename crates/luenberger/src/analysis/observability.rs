@@ -157,7 +157,7 @@ pub const MAX_ANALYSIS_STATES: usize = 256;
 /// Numerical rank of `m` with tolerance `tol` (default `max(rows, cols)·eps·σ_max`).
 ///
 /// # Errors
-/// As [`linalg::svd`]: a non-finite entry or an SVD that hits its iteration bound.
+/// As the crate's guarded SVD: a non-finite entry or an SVD that hits its iteration bound.
 pub fn rank_report(m: &DMatrix<f64>, required: usize, tol: Option<f64>) -> Result<RankReport> {
     rank_report_of(linalg::singular_values(m)?, m.nrows(), m.ncols(), required, tol)
 }

@@ -155,7 +155,8 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
 /// Singular values in descending order (nalgebra returns them unordered), through the guard.
 ///
 /// # Errors
-/// As [`svd`].
+/// [`Error::NonFiniteIntermediate`] for a non-finite entry, [`Error::NoConvergence`] when the
+/// SVD hits its iteration bound (the guard of this module).
 pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>> {
     if a.nrows() == 0 || a.ncols() == 0 {
         return Ok(Vec::new());

@@ -149,7 +149,7 @@ pub fn loop_matrix(
 ///
 /// # Examples
 /// ```
-/// use luenberger::{separation, observer::observer_gain, state_feedback::state_feedback};
+/// use luenberger::{observer_gain, separation, state_feedback};
 /// use luenberger::{Complex, ContinuousStateSpace, Model, ObserverForm, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// let sys = Model::Continuous(ContinuousStateSpace::new(
