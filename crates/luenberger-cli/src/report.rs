@@ -80,6 +80,7 @@ pub fn pair(r: &PairReport) -> String {
         );
     }
     let _ = writeln!(out, "  margin: smallest PBH singular value {:.6e}", r.min_mode_sigma);
+    let _ = writeln!(out, "  status: {}", r.status);
     if !r.hidden_modes.is_empty() {
         let hidden: Vec<String> = r.hidden_modes.iter().map(|z| complex(*z)).collect();
         let _ = writeln!(out, "  hidden modes: {}", hidden.join(", "));

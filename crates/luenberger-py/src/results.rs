@@ -34,27 +34,6 @@ fn method_name(m: PlacementMethod) -> &'static str {
     }
 }
 
-/// The placement status as a snake_case string, derived from the report's warnings until the
-/// design crate carries a typed status (then this becomes a plain mapping of that enum). The most
-/// serious condition wins: `iteration_limit`, `inaccurate`, `defective`, `ill_conditioned`,
-/// `unstable_poles`, otherwise `converged`.
-pub(crate) fn placement_status(report: &PlacementReport) -> &'static str {
-    let has = |fragment: &str| report.warnings.iter().any(|w| w.contains(fragment));
-    if has("not converged") {
-        "iteration_limit"
-    } else if has("exceeds the pole tolerance") {
-        "inaccurate"
-    } else if has("Jordan block") {
-        "defective"
-    } else if has("ill-conditioned") {
-        "ill_conditioned"
-    } else if has("not stable") || has("unstable") {
-        "unstable_poles"
-    } else {
-        "converged"
-    }
-}
-
 /// A placement: the gain and what it achieved (see the stub for the field list).
 #[pyclass(name = "PlacementResult", module = "luenberger", frozen)]
 pub struct PlacementResult {
@@ -127,11 +106,13 @@ impl PlacementResult {
     }
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.report.warnings.clone()
+        self.report.warnings.iter().map(|w| w.to_string()).collect()
     }
+    /// `"converged"`, `"iteration_limit"`, `"inaccurate"`, `"defective"`, `"ill_conditioned"`,
+    /// `"marginal"` or `"unstable_poles"` (the most serious condition among the warnings).
     #[getter]
     fn status(&self) -> &'static str {
-        placement_status(&self.report)
+        self.report.status.kind()
     }
     /// Sample time of the model designed on (`None`: continuous time).
     #[getter]
@@ -244,11 +225,13 @@ impl ReducedObserverResult {
     }
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.report.warnings.clone()
+        self.report.warnings.iter().map(|w| w.to_string()).collect()
     }
+    /// `"converged"`, `"iteration_limit"`, `"inaccurate"`, `"defective"`, `"ill_conditioned"`,
+    /// `"marginal"` or `"unstable_poles"` (the most serious condition among the warnings).
     #[getter]
     fn status(&self) -> &'static str {
-        placement_status(&self.report)
+        self.report.status.kind()
     }
     fn __repr__(&self) -> String {
         format!(
@@ -435,7 +418,13 @@ macro_rules! pair_report {
             }
             #[getter]
             fn warnings(&self) -> Vec<String> {
-                self.inner.warnings.clone()
+                self.inner.warnings.iter().map(|w| w.to_string()).collect()
+            }
+            /// How far to trust the verdict: `"clear"`, `"ill_conditioned"` (the Kalman matrix is
+            /// badly conditioned) or `"ambiguous"` (the rank tests disagree; see the warnings).
+            #[getter]
+            fn confidence(&self) -> &'static str {
+                self.inner.status.kind()
             }
             fn __repr__(&self) -> String {
                 let domain = match self.inner.domain {

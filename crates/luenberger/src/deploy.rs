@@ -45,7 +45,8 @@ use nalgebra::{DMatrix, DVector};
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
 /// let report = PlacementReport {
 ///     requested: vec![], achieved: vec![], max_relative_pole_error: 0.0, eigenvector_condition: 1.0,
-///     gain_norm: 0.0, iterations: 0, method: PlacementMethod::Ackermann, warnings: vec![],
+///     gain_norm: 0.0, iterations: 0, method: PlacementMethod::Ackermann,
+///     status: luenberger::PlacementStatus::Converged, warnings: vec![],
 /// };
 /// let design = ObserverDesign { gain: dmatrix![2.0; 10.0], form: ObserverForm::Predictor, model: Model::Discrete(sys), report };
 /// let mut obs = deploy::observer::<f32, 2, 1, 1>(&design)?;
@@ -293,7 +294,8 @@ fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
 /// let report = PlacementReport {
 ///     requested: vec![], achieved: vec![], max_relative_pole_error: 0.0, eigenvector_condition: 1.0,
-///     gain_norm: 0.0, iterations: 0, method: PlacementMethod::Ackermann, warnings: vec![],
+///     gain_norm: 0.0, iterations: 0, method: PlacementMethod::Ackermann,
+///     status: luenberger::PlacementStatus::Converged, warnings: vec![],
 /// };
 /// let design = ObserverDesign { gain: dmatrix![2.0; 10.0], form: ObserverForm::Predictor, model: Model::Discrete(sys), report };
 /// let mut obs = deploy::dyn_observer::<f64>(&design)?;
@@ -348,7 +350,8 @@ pub fn dyn_observer<T: Scalar>(design: &ObserverDesign) -> Result<DynObserver<T>
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
 /// let report = PlacementReport {
 ///     requested: vec![], achieved: vec![], max_relative_pole_error: 0.0, eigenvector_condition: 1.0,
-///     gain_norm: 0.0, iterations: 0, method: PlacementMethod::Ackermann, warnings: vec![],
+///     gain_norm: 0.0, iterations: 0, method: PlacementMethod::Ackermann,
+///     status: luenberger::PlacementStatus::Converged, warnings: vec![],
 /// };
 /// let observer = ObserverDesign { gain: dmatrix![1.0; 5.0], form: ObserverForm::Predictor, model: Model::Discrete(sys.clone()), report: report.clone() };
 /// let controller = StateFeedbackDesign { gain: dmatrix![10.0, 4.0], model: Model::Discrete(sys), report };

@@ -35,6 +35,7 @@ pub mod model;
 pub mod serde_rows;
 pub mod validate;
 pub mod verify;
+pub mod warning;
 
 // Crate-internal names of the modules before the stage folders, so that code written against the
 // flat layout keeps compiling while the stages settle. Not public.
@@ -45,11 +46,14 @@ pub(crate) use design::{observer, pole_placement, reduced_order};
 #[allow(unused_imports)]
 pub(crate) use model::{domain, state_space};
 
-pub use analysis::{controllability, ctrb, observability, obsv, AnalysisOptions, PairReport, Staircase};
+pub use analysis::{
+    controllability, ctrb, observability, obsv, AnalysisOptions, AnalysisStatus, AnalysisWarning, PairReport,
+    Staircase,
+};
 pub use design::{
     deadbeat_observer, faster_poles, observer_gain, place, reduced_order_observer, state_feedback, Model,
-    ObserverDesign, ObserverForm, PlaceOptions, PlacementMethod, PlacementReport, ReducedObserverDesign,
-    StateFeedbackDesign,
+    ObserverDesign, ObserverForm, PlaceOptions, PlacementMethod, PlacementReport, PlacementStatus,
+    PlacementWarning, ReducedObserverDesign, StateFeedbackDesign,
 };
 pub use discretize::{discretize, expm, Method};
 pub use error::{Error, Result};

@@ -18,6 +18,7 @@ fn report() -> PlacementReport {
         gain_norm: 0.0,
         iterations: 0,
         method: PlacementMethod::Auto,
+        status: luenberger::PlacementStatus::Converged,
         warnings: vec![],
     }
 }

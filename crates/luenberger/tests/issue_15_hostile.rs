@@ -4,6 +4,7 @@
 use luenberger::analysis::{
     controllability, ctrb, observability, obsv, AnalysisOptions, MAX_ANALYSIS_STATES, MAX_KALMAN_ENTRIES,
 };
+use luenberger::AnalysisWarning;
 use luenberger::TimeDomain;
 use luenberger::{
     faster_poles, observer_gain, place, Complex, ContinuousStateSpace, DMatrix, Error, Model, ObserverForm,
@@ -70,8 +71,21 @@ fn overflowing_kalman_matrices_do_not_hang() {
     // with A (entries 1e200) and call every mode unobservable at working precision. The report
     // says that the tests disagree instead of choosing silently.
     assert_eq!(r.matrix_rank.rank, 3);
-    assert!(r.warnings.iter().any(|w| w.contains("overflow")), "{:?}", r.warnings);
-    assert!(r.warnings.iter().any(|w| w.contains("disagree")), "{:?}", r.warnings);
+    assert!(
+        r.warnings.iter().any(|w| matches!(w, AnalysisWarning::KalmanOverflow { .. })),
+        "{:?}",
+        r.warnings
+    );
+    assert!(
+        r.warnings.iter().any(|w| matches!(
+            w,
+            AnalysisWarning::RankDisagreement { .. } | AnalysisWarning::PbhDisagreement { .. }
+        )),
+        "{:?}",
+        r.warnings
+    );
+    assert_eq!(r.status, luenberger::AnalysisStatus::Ambiguous);
+    assert!(r.warnings.iter().any(|w| w.to_string().contains("disagree")));
     assert!(r.modes.iter().all(|m| m.sigma_min.is_finite() && m.tolerance.is_finite()));
     let r = controllability(&s, &AnalysisOptions::default()).unwrap();
     assert!(r.matrix_rank.singular_values.iter().all(|x| x.is_finite()));
@@ -133,7 +147,8 @@ fn rank_verdicts_do_not_depend_on_the_state_scaling() {
     assert!(r.holds && r.weakly_holds, "{r:?}");
     assert_eq!(r.matrix_rank.rank, 2);
     assert!(r.state_scaling.is_some());
-    assert!(r.warnings.iter().any(|w| w.contains("badly scaled")), "{:?}", r.warnings);
+    assert!(r.warnings.iter().any(|w| matches!(w, AnalysisWarning::BadlyScaled { .. })), "{:?}", r.warnings);
+    assert!(r.warnings.iter().any(|w| w.to_string().contains("badly scaled")));
     // observer_gain places [-1, -2] on the same pair.
     let d = observer_gain(
         &Model::Continuous(s),

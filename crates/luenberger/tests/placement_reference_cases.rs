@@ -13,6 +13,7 @@ use luenberger::{
     observer_gain, place, Complex, ContinuousStateSpace, DMatrix, Model, ObserverForm, PlaceOptions,
     PlacementMethod,
 };
+use luenberger::{PlacementStatus, PlacementWarning};
 
 fn m(r: usize, c: usize, v: &[f64]) -> DMatrix<f64> {
     DMatrix::from_row_slice(r, c, v)
@@ -241,7 +242,13 @@ fn t1_7_convergence_bound_is_reported_not_an_error() {
     o.max_iterations = 3;
     let (k, rep) = place(&a, &b, &reals(&[-1.0, -2.0, -3.0, -4.0]), &o).unwrap();
     assert_eq!(rep.iterations, 3);
-    assert!(rep.warnings.iter().any(|w| w.contains("not converged within 3")), "{:?}", rep.warnings);
+    assert!(
+        rep.warnings.iter().any(|w| matches!(w, PlacementWarning::IterationLimit { sweeps: 3, .. })),
+        "{:?}",
+        rep.warnings
+    );
+    assert_eq!(rep.status.kind(), "iteration_limit");
+    assert!(rep.warnings.iter().any(|w| w.to_string().contains("not converged within 3")));
     assert_poles(&(&a - &b * &k), &reals(&[-1.0, -2.0, -3.0, -4.0]), 1e-8, 1e-8);
 }
 
@@ -270,7 +277,8 @@ fn t3_3_partial_placement_continuous_and_discrete() {
     o.partial = Some(PartialPlacement { domain: TimeDomain::Continuous, alpha: -1.5 });
     let (k, rep) = place(&a, &b, &reals(&[-3.0]), &o).unwrap();
     assert_poles(&(&a - &b * &k), &reals(&[-2.0, -3.0]), 1e-8, 1e-8);
-    assert!(rep.warnings.iter().any(|w| w.contains("left untouched")));
+    assert!(rep.warnings.iter().any(|w| matches!(w, PlacementWarning::PartialPlacement { .. })));
+    assert!(rep.warnings.iter().any(|w| w.to_string().contains("left untouched")));
     // Discrete: eig {1, 0.5}.
     let a = m(2, 2, &[1.0, 0.0, 0.0, 0.5]);
     let (k, _) = place(&a, &b, &reals(&[0.5, 0.5]), &schur()).unwrap();
@@ -623,9 +631,21 @@ fn repeated_poles_report_the_cluster_polynomial_error() {
     let (k, rep) = place(&a, &b, &p, &PlaceOptions::default()).unwrap();
     assert!((k[(0, 0)] - 4.0).abs() < 1e-12 && (k[(0, 1)] - 4.0).abs() < 1e-12, "{k}");
     assert!(rep.max_relative_pole_error < 1e-14, "{}", rep.max_relative_pole_error);
-    assert!(!rep.warnings.iter().any(|w| w.contains("pole error")), "{:?}", rep.warnings);
+    assert!(
+        !rep.warnings.iter().any(|w| matches!(w, PlacementWarning::PoleError { .. })),
+        "{:?}",
+        rep.warnings
+    );
     // The defective closed loop is still named, with what it means.
-    assert!(rep.warnings.iter().any(|w| w.contains("Jordan block")), "{:?}", rep.warnings);
+    assert!(
+        rep.warnings
+            .iter()
+            .any(|w| matches!(w, PlacementWarning::Defective { multiplicity: 2, rank: 1, .. })),
+        "{:?}",
+        rep.warnings
+    );
+    assert!(matches!(rep.status, PlacementStatus::Defective { .. }), "{:?}", rep.status);
+    assert!(rep.warnings.iter().any(|w| w.to_string().contains("Jordan block")));
     // A triple pole on a triple integrator (z + 1)^3.
     let a3 = m(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
     let b3 = m(3, 1, &[0.0, 0.0, 1.0]);

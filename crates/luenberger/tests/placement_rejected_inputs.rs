@@ -207,9 +207,23 @@ fn unstable_observer_poles_are_allowed_but_warned() {
     let sys = Model::Continuous(ContinuousStateSpace::new(a, b, DMatrix::identity(4, 4), None).unwrap());
     let p = reals(&[-1.0, -2.0, 3.0, -4.0]);
     let obs = observer_gain(&sys, &p, ObserverForm::Predictor, &PlaceOptions::default()).unwrap();
-    assert!(obs.report.warnings.iter().any(|w| w.contains("not stable")), "{:?}", obs.report.warnings);
+    assert!(
+        obs.report
+            .warnings
+            .iter()
+            .any(|w| matches!(w, luenberger::PlacementWarning::UnstableObserverPoles { .. })),
+        "{:?}",
+        obs.report.warnings
+    );
+    assert_eq!(obs.report.status, luenberger::PlacementStatus::UnstablePoles);
+    assert!(obs.report.warnings.iter().any(|w| w.to_string().contains("not stable")));
     let k = state_feedback(&sys, &p, &PlaceOptions::default()).unwrap();
-    assert!(k.report.warnings.iter().any(|w| w.contains("not stable")));
+    assert!(k
+        .report
+        .warnings
+        .iter()
+        .any(|w| matches!(w, luenberger::PlacementWarning::UnstableControllerPoles { .. })));
+    assert!(k.report.warnings.iter().any(|w| w.to_string().contains("not stable")));
 }
 
 #[test]

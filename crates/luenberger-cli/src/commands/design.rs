@@ -286,7 +286,7 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
 }
 
 fn print_report(r: &PlacementReport) {
-    println!("  method: {:?}, iterations: {}", r.method, r.iterations);
+    println!("  method: {:?}, iterations: {}, status: {}", r.method, r.iterations, r.status);
     println!("  requested -> achieved poles:");
     for (p, q) in r.requested.iter().zip(&r.achieved) {
         println!("    {:>24} -> {}", report::complex(*p), report::complex(*q));

@@ -64,7 +64,7 @@ class PlacementResult:
     method: str
     """The method used: ``"robust"``, ``"schur"`` or ``"ackermann"``."""
     status: str
-    """``"converged"``, ``"iteration_limit"``, ``"inaccurate"``, ``"defective"``, ``"ill_conditioned"`` or ``"unstable_poles"``."""
+    """``"converged"``, ``"iteration_limit"``, ``"inaccurate"``, ``"defective"``, ``"ill_conditioned"``, ``"marginal"`` or ``"unstable_poles"``."""
     warnings: list[str]
     """Human-readable warnings (the status names the most serious one)."""
     dt: Optional[float]
@@ -145,6 +145,8 @@ class ObservabilityReport:
     stability_tolerance: float
     min_mode_sigma: float
     """Smallest PBH singular value: how close the pair is to losing observability."""
+    confidence: str
+    """How far to trust the verdict: ``"clear"``, ``"ill_conditioned"`` or ``"ambiguous"`` (the rank tests disagree)."""
     warnings: list[str]
 
 class ControllabilityReport:
@@ -167,6 +169,8 @@ class ControllabilityReport:
     stability_margin: float
     stability_tolerance: float
     min_mode_sigma: float
+    confidence: str
+    """How far to trust the verdict: ``"clear"``, ``"ill_conditioned"`` or ``"ambiguous"`` (the rank tests disagree)."""
     warnings: list[str]
 
 class JointFriction:

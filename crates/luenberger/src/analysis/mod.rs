@@ -6,7 +6,9 @@
 
 pub(crate) mod gramian;
 pub(crate) mod observability;
+mod status;
 
 pub use self::gramian::*;
 pub use self::observability::*;
+pub use self::status::*;
 pub use crate::linalg::{eigenvalues, singular_values};

@@ -27,6 +27,7 @@
 //!   26(1), 1981 (staircase form); A. Varga, "Computation of irreducible generalized state-space
 //!   realizations", Kybernetika 26(2), 1990; SLICOT `AB01ND`.
 
+use crate::analysis::{AnalysisStatus, AnalysisWarning};
 use crate::design::Model;
 use crate::error::{Error, Result};
 use crate::linalg;
@@ -148,6 +149,11 @@ pub struct RankReport {
 /// The analyses ([`observability`], [`controllability`]) never form the full matrix: they compress
 /// it block by block to at most `2n + p` rows.
 pub const MAX_KALMAN_ENTRIES: usize = 1 << 24;
+
+/// A full-rank Kalman matrix with a 2-norm condition number above this is warned as badly
+/// conditioned ([`AnalysisWarning::IllConditioned`]): about `1 / sqrt(eps)` squared away from
+/// singular, the verdict then depends on the scaling of the states.
+pub const KALMAN_CONDITION_WARNING: f64 = 1e12;
 
 /// Largest number of states [`observability`] and [`controllability`] accept. The PBH test costs
 /// one `(n + p) × n` complex SVD per eigenvalue, `O(n⁴)` in all: about a second at 100 states and
@@ -491,8 +497,12 @@ pub struct PairReport {
     /// `σ` of the Kalman matrix `[C; C (A/σ); …]` whose singular values `matrix_rank` reports: 1
     /// unless the powers of `A` would overflow (see [`MAX_KALMAN_ENTRIES`] and the module docs).
     pub kalman_time_scale: f64,
-    /// Disagreements between the tests, scaling problems, etc.
-    pub warnings: Vec<String>,
+    /// How far to trust the verdict ([`AnalysisStatus::from_warnings`]).
+    pub status: AnalysisStatus,
+    /// Disagreements between the tests, scaling problems, etc. (typed; serialized with `kind`
+    /// and `message`).
+    #[serde(with = "crate::warning::serde_list")]
+    pub warnings: Vec<AnalysisWarning>,
 }
 
 impl PairReport {
@@ -627,41 +637,33 @@ fn analyze_pair(
         .filter(|&l| !domain.is_stable_with_margin(l, effective_margin))
         .collect();
     let min_mode_sigma = modes.iter().map(|m| m.sigma_min).fold(f64::INFINITY, f64::min);
-    let (word, weak) = match property {
-        Property::Observability => ("observable", "unobservable"),
-        Property::Controllability => ("controllable", "uncontrollable"),
-    };
     let mut warnings = Vec::new();
     if let Some(d) = &state_scaling {
-        let (lo, hi) = d.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &x| (lo.min(x), hi.max(x)));
-        warnings.push(format!(
-            "the pair is badly scaled: every number and verdict here is for the balanced pair (D^-1 A D, C D) with state scaling d from {lo:e} to {hi:e} (see state_scaling)"
-        ));
+        let (smallest, largest) =
+            d.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+        warnings.push(AnalysisWarning::BadlyScaled { smallest, largest });
     }
     if kalman_time_scale != 1.0 {
-        warnings.push(format!(
-            "the powers of A overflow: the Kalman matrix reported is that of A / {kalman_time_scale:e} (same rank structure, other singular values)"
-        ));
+        warnings.push(AnalysisWarning::KalmanOverflow { time_scale: kalman_time_scale });
     }
     if matrix_rank.full_rank != (order == n) {
-        warnings.push(format!(
-            "the rank of the Kalman matrix ({} of {n}) and the staircase decomposition ({word} part of dimension {order}, the verdict used) disagree: the pair is close to {weak} or badly scaled",
-            matrix_rank.rank
-        ));
+        warnings.push(AnalysisWarning::RankDisagreement {
+            property,
+            kalman_rank: matrix_rank.rank,
+            states: n,
+            staircase_order: order,
+        });
     }
     let lost = modes.iter().filter(|m| m.verdict == ModeVerdict::Lost).count();
     if lost != n - order {
-        warnings.push(format!(
-            "the PBH test marks {lost} mode(s) as {weak}, the staircase decomposition {} (repeated or nearly repeated eigenvalues make PBH counting ambiguous)",
-            n - order
-        ));
+        warnings.push(AnalysisWarning::PbhDisagreement {
+            property,
+            pbh_lost: lost,
+            staircase_hidden: n - order,
+        });
     }
-    if matrix_rank.condition > 1e12 && matrix_rank.full_rank {
-        warnings.push(format!(
-            "the {} matrix is badly conditioned (condition {:.1e}); the verdict is sensitive to scaling",
-            if property == Property::Observability { "observability" } else { "controllability" },
-            matrix_rank.condition
-        ));
+    if matrix_rank.condition > KALMAN_CONDITION_WARNING && matrix_rank.full_rank {
+        warnings.push(AnalysisWarning::IllConditioned { property, condition: matrix_rank.condition });
     }
     Ok(PairReport {
         property,
@@ -679,6 +681,7 @@ fn analyze_pair(
         min_mode_sigma,
         state_scaling,
         kalman_time_scale,
+        status: AnalysisStatus::from_warnings(&warnings),
         warnings,
     })
 }

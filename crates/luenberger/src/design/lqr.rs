@@ -106,6 +106,7 @@ pub(crate) fn riccati_report(closed: &DMatrix<f64>, sol: &RiccatiSolution) -> Re
         gain_norm: sol.gain.norm(),
         iterations: sol.iterations,
         method: PlacementMethod::Riccati,
+        status: crate::design::PlacementStatus::from_warnings(&sol.warnings),
         warnings: sol.warnings.clone(),
     })
 }

@@ -125,9 +125,21 @@ pub struct PlacementReport {
     pub iterations: usize,
     /// The method actually used (Auto resolved).
     pub method: PlacementMethod,
-    /// Human-readable warnings: not converged within the bound, ill-conditioned result, unstable
-    /// requested observer poles, ...
-    pub warnings: Vec<String>,
+    /// How far to trust the result: the most serious condition among `warnings`
+    /// ([`PlacementStatus::from_warnings`]).
+    pub status: PlacementStatus,
+    /// Typed warnings: not converged within the bound, ill-conditioned result, unstable requested
+    /// observer poles, ... (each with a `Display`; serialized with `kind` and `message`).
+    #[serde(with = "crate::warning::serde_list")]
+    pub warnings: Vec<PlacementWarning>,
+}
+
+impl PlacementReport {
+    /// Adds a warning and updates [`PlacementReport::status`].
+    pub fn warn(&mut self, warning: PlacementWarning) {
+        self.warnings.push(warning);
+        self.status = PlacementStatus::from_warnings(&self.warnings);
+    }
 }
 
 /// A state-feedback gain `K` for `u = −K x` (closed loop `A − B K`), with the model it was designed on.

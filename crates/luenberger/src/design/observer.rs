@@ -12,7 +12,7 @@
 use crate::design::{Model, ObserverDesign, ObserverForm};
 use crate::error::{Error, Result};
 use crate::model::TimeDomain;
-use crate::pole_placement::{format_poles, place, PlaceOptions};
+use crate::pole_placement::{place, PlaceOptions, PlacementWarning};
 use nalgebra::{Complex, DMatrix};
 
 /// Designs an observer gain whose error dynamics have the requested poles.
@@ -80,19 +80,11 @@ pub fn observer_gain(
     let unstable_achieved: Vec<Complex<f64>> =
         report.achieved.iter().copied().filter(|p| !domain.is_stable(*p)).collect();
     if !unstable_achieved.is_empty() && poles.iter().all(|p| domain.is_stable(*p)) {
-        report.warnings.push(format!(
-            "the achieved error dynamics ({}) are not stable: {}; the estimation error will not converge",
-            if form == ObserverForm::Current { "(I - M C) Ad" } else { "A - L C" },
-            format_poles(&unstable_achieved)
-        ));
+        report.warn(PlacementWarning::UnstableErrorDynamics { form, poles: unstable_achieved });
     }
     let unstable: Vec<Complex<f64>> = poles.iter().copied().filter(|p| !domain.is_stable(*p)).collect();
     if !unstable.is_empty() {
-        report.warnings.push(format!(
-            "requested observer poles are not stable in {} time: {}; the estimation error will not converge",
-            if model.is_discrete() { "discrete" } else { "continuous" },
-            format_poles(&unstable)
-        ));
+        report.warn(PlacementWarning::UnstableObserverPoles { domain, poles: unstable });
     }
     Ok(ObserverDesign { gain: k.transpose(), form, model: model.clone(), report })
 }

@@ -50,6 +50,7 @@
 //!   discrete optimal regulator", IEEE TAC 16 (1971).
 //! * R. Byers, "Numerical condition of the algebraic Riccati equation", Contemp. Math. 47 (1985).
 
+use crate::design::PlacementWarning;
 use crate::domain::TimeDomain;
 use crate::error::{Error, Result};
 use crate::gramian;
@@ -137,8 +138,9 @@ pub struct RiccatiSolution {
     pub refinement_steps: usize,
     /// The status.
     pub status: RiccatiStatus,
-    /// Human-readable warnings behind a `Marginal` status.
-    pub warnings: Vec<String>,
+    /// The typed warnings behind a `Marginal` status.
+    #[serde(with = "crate::warning::serde_list")]
+    pub warnings: Vec<PlacementWarning>,
 }
 
 /// Which problem a Riccati equation comes from: decides how a failing mode is described.
@@ -465,14 +467,11 @@ pub(crate) fn solve(
         TimeDomain::Continuous => closed_loop_eigenvalues.iter().map(|z| z.norm()).fold(1.0, f64::max),
     };
     if worst <= MARGINAL_STABILITY * lambda_scale {
-        warnings.push(format!(
-            "a closed-loop pole is within {worst:e} of the stability boundary ({})",
-            domain.requirement()
-        ));
+        warnings.push(PlacementWarning::NearStabilityBoundary { domain, distance: worst });
     }
     let small = residual <= MARGINAL_RESIDUAL;
     if !small {
-        warnings.push(format!("scaled residual {residual:e} exceeds {MARGINAL_RESIDUAL:e}"));
+        warnings.push(PlacementWarning::LargeResidual { residual, threshold: MARGINAL_RESIDUAL });
     }
     let condition = condition_estimate(&a_t, &g, &q_t, &x, worst, &closed_loop_eigenvalues, domain);
     Ok(RiccatiSolution {

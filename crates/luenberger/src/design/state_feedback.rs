@@ -3,7 +3,7 @@
 use crate::design::{Model, StateFeedbackDesign};
 use crate::error::Result;
 use crate::observer::domain_of;
-use crate::pole_placement::{format_poles, place, PlaceOptions};
+use crate::pole_placement::{place, PlaceOptions, PlacementWarning};
 use nalgebra::Complex;
 
 /// Designs `K` with `eig(A − B K) = poles` for a continuous or discrete model.
@@ -39,9 +39,7 @@ pub fn state_feedback(
     let domain = domain_of(model);
     let unstable: Vec<Complex<f64>> = poles.iter().copied().filter(|p| !domain.is_stable(*p)).collect();
     if !unstable.is_empty() {
-        report
-            .warnings
-            .push(format!("requested closed-loop poles are not stable: {}", format_poles(&unstable)));
+        report.warn(PlacementWarning::UnstableControllerPoles { domain, poles: unstable });
     }
     Ok(StateFeedbackDesign { gain, model: model.clone(), report })
 }

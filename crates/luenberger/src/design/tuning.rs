@@ -73,7 +73,8 @@ pub fn velocity_states_of_joint_model(n: usize) -> Option<Vec<usize>> {
 /// // Scalar random walk observed directly: any gain l gives Σ = (q + l² v) / (1 − (1 − l)²).
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0], dmatrix![1.0], dmatrix![1.0], None, 1.0)?;
 /// let report = PlacementReport { requested: vec![], achieved: vec![], max_relative_pole_error: 0.0,
-///     eigenvector_condition: 1.0, gain_norm: 0.5, iterations: 0, method: PlacementMethod::Ackermann, warnings: vec![] };
+///     eigenvector_condition: 1.0, gain_norm: 0.5, iterations: 0, method: PlacementMethod::Ackermann,
+///     status: luenberger::PlacementStatus::Converged, warnings: vec![] };
 /// let design = ObserverDesign { gain: dmatrix![0.5], form: ObserverForm::Predictor, model: Model::Discrete(sys), report };
 /// let noise = NoiseModel { g: None, w: dmatrix![1.0], v: dmatrix![1.0] };
 /// let a = noise_analysis(&design, &noise, &[])?;

@@ -57,7 +57,8 @@ pub struct ObserverSimulation {
 ///     report: PlacementReport {
 ///         requested: vec![], achieved: vec![], max_relative_pole_error: 0.0,
 ///         eigenvector_condition: 1.0, gain_norm: 0.0, iterations: 0,
-///         method: PlacementMethod::Ackermann, warnings: vec![],
+///         method: PlacementMethod::Ackermann,
+///     status: luenberger::PlacementStatus::Converged, warnings: vec![],
 ///     },
 /// };
 /// let sim = simulate_observer(&design, &dvector![1.0, -0.5], &dvector![0.0, 0.0], &vec![dvector![0.0]; 5])?;

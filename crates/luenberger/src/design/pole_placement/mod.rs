@@ -30,6 +30,9 @@ pub mod ackermann;
 pub(crate) use crate::linalg::eigenvectors::eigenvector_condition;
 pub mod robust;
 pub mod schur;
+mod status;
+
+pub use self::status::*;
 
 pub(crate) use crate::linalg::assignment::match_poles;
 use crate::linalg::{assignment, eigenvectors};
@@ -348,7 +351,7 @@ pub(crate) struct MethodOutcome {
     /// κ₂(X) when the method knows its eigenvector matrix (Robust); otherwise measured.
     pub eigenvector_condition: Option<f64>,
     pub iterations: usize,
-    pub warnings: Vec<String>,
+    pub warnings: Vec<PlacementWarning>,
     /// Eigenvalues of A left in place (partial placement, or requested uncontrollable modes).
     pub kept: Vec<Complex<f64>>,
 }
@@ -479,7 +482,7 @@ pub fn place(
 struct Meta {
     eigenvector_condition: Option<f64>,
     iterations: usize,
-    warnings: Vec<String>,
+    warnings: Vec<PlacementWarning>,
     kept: Vec<Complex<f64>>,
 }
 
@@ -521,31 +524,20 @@ fn build_report(
     };
     let mut warnings = meta.warnings;
     if !meta.kept.is_empty() && poles.len() < a.nrows() {
-        warnings.push(format!(
-            "partial placement: {} eigenvalue(s) left untouched: {}",
-            meta.kept.len(),
-            format_poles(&meta.kept)
-        ));
+        warnings.push(PlacementWarning::PartialPlacement { kept: meta.kept.clone() });
     }
     if max_err > options.pole_tolerance {
-        warnings.push(format!(
-            "largest relative pole error {max_err:.3e} exceeds the pole tolerance {:.1e}",
-            options.pole_tolerance
-        ));
+        warnings.push(PlacementWarning::PoleError { error: max_err, tolerance: options.pole_tolerance });
     }
     let (pole, mult) = max_multiplicity(&canonical_poles(poles)?, options.multiplicity_tolerance);
     if mult > rank && !(kappa <= options.condition_warning) {
         // Unavoidable: m independent inputs give at most m independent eigenvectors per pole.
-        warnings.push(format!(
-            "pole {} is requested {mult} times with rank(B) = {rank}: the closed loop has a Jordan block there, so X has no full set of eigenvectors (kappa(X) = {kappa:.3e}); a perturbation of size d moves those poles by about d^(1/{})",
-            format_pole(pole),
-            mult - rank + 1
-        ));
+        warnings.push(PlacementWarning::Defective { pole, multiplicity: mult, rank, condition: kappa });
     } else if !(kappa <= options.condition_warning) {
-        warnings.push(format!(
-            "ill-conditioned eigenvector matrix: kappa(X) = {kappa:.3e} > {:.1e}; poles are sensitive to perturbations",
-            options.condition_warning
-        ));
+        warnings.push(PlacementWarning::IllConditioned {
+            condition: kappa,
+            threshold: options.condition_warning,
+        });
     }
     Ok(PlacementReport {
         requested: poles.to_vec(),
@@ -555,6 +547,7 @@ fn build_report(
         gain_norm: k.norm(),
         iterations: meta.iterations,
         method,
+        status: PlacementStatus::from_warnings(&warnings),
         warnings,
     })
 }

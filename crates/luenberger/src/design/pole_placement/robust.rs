@@ -68,7 +68,7 @@
 // Guards are written `!(x > t)` on purpose: a NaN must take the rejecting branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::{InputBasis, MethodOutcome, PlaceOptions, PoleItem};
+use super::{InputBasis, MethodOutcome, PlaceOptions, PlacementWarning, PoleItem};
 use crate::error::{Error, Result};
 use crate::linalg;
 use crate::linalg::eigenvectors::condition_real;
@@ -105,7 +105,7 @@ pub(crate) fn place_robust(
             gain: DMatrix::zeros(basis.v_sinv.nrows(), n),
             eigenvector_condition: None,
             iterations: 0,
-            warnings: vec!["B is zero to working precision: the gain is zero".to_string()],
+            warnings: vec![PlacementWarning::ZeroInput],
             kept: Vec::new(),
         });
     }
@@ -248,10 +248,11 @@ pub(crate) fn place_robust(
     let best_is_final =
         !free || ((ws.interval > 1 || ws.refresh_inverse()) && best.offer(&ws, &pair_col, FINAL_TIE));
     if !converged && !kappa_stalled {
-        warnings.push(format!(
-            "robust iteration not converged within {} sweeps: the last sweep still increased |det X| by {:.1e} (relative tolerance {:.1e})",
-            options.max_iterations, last_gain, options.relative_tolerance
-        ));
+        warnings.push(PlacementWarning::IterationLimit {
+            sweeps: options.max_iterations,
+            last_gain,
+            tolerance: options.relative_tolerance,
+        });
     }
 
     // Back to original coordinates; real basis and block-diagonal Λ_r.

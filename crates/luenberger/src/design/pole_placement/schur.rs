@@ -18,7 +18,7 @@
 // Guards are written `!(x > t)` on purpose: a NaN must take the rejecting branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::{MethodOutcome, PlaceOptions, PoleItem};
+use super::{MethodOutcome, PlaceOptions, PlacementWarning, PoleItem};
 use crate::error::{Error, Result};
 use crate::linalg;
 use crate::linalg::swap::SchurState;
@@ -195,7 +195,7 @@ fn lowest_real_block(st: &SchurState, top: usize, before: usize) -> Option<usize
 }
 
 /// Moves the block at `from` up until it starts at `to`.
-fn move_up(st: &mut SchurState, mut from: usize, to: usize, warnings: &mut Vec<String>) {
+fn move_up(st: &mut SchurState, mut from: usize, to: usize, warnings: &mut Vec<PlacementWarning>) {
     while from > to {
         let s = st.block_size(from);
         // Start of the block directly above.
@@ -207,9 +207,7 @@ fn move_up(st: &mut SchurState, mut from: usize, to: usize, warnings: &mut Vec<S
         }
         let p = from - above;
         if !st.swap(above, p, s) {
-            warnings.push(format!(
-                "Schur reordering: a swap at position {above} was inaccurate (nearly equal eigenvalues); result may be less accurate"
-            ));
+            warnings.push(PlacementWarning::InaccurateSwap { position: above });
             return;
         }
         from = above;
@@ -217,11 +215,11 @@ fn move_up(st: &mut SchurState, mut from: usize, to: usize, warnings: &mut Vec<S
 }
 
 /// Moves the 1x1 block at `from` down until it sits at `to`.
-fn move_down(st: &mut SchurState, mut from: usize, to: usize, warnings: &mut Vec<String>) {
+fn move_down(st: &mut SchurState, mut from: usize, to: usize, warnings: &mut Vec<PlacementWarning>) {
     while from < to {
         let q = st.block_size(from + 1);
         if !st.swap(from, 1, q) {
-            warnings.push(format!("Schur reordering: a swap at position {from} was inaccurate"));
+            warnings.push(PlacementWarning::InaccurateSwap { position: from });
             return;
         }
         from += q;
