@@ -191,4 +191,21 @@ fn sweep_velocity_rms_rises_with_n_and_kalman_lies_below_the_curve() {
             assert_eq!(best, ok.iter().copied().fold(f64::INFINITY, f64::min));
         }
     }
+    // A target no factor meets: no recommendation, and a typed warning that says so.
+    let options = TuneOptions {
+        factors: vec![2.0, 3.0],
+        tolerance: 1e-3,
+        max_steps: 10_000,
+        target_steps: Some(1),
+        form: ObserverForm::Predictor,
+        velocity_states: vec![2, 3],
+    };
+    let rep = tune(&model, &poles, &nz, &options).unwrap();
+    assert_eq!(rep.recommended, None);
+    assert_eq!(rep.warnings, vec![luenberger::design::TuneWarning::TargetNotMet { target_steps: 1 }]);
+    assert_eq!(rep.warnings[0].kind(), "target_not_met");
+    let json = serde_json::to_value(&rep).unwrap();
+    assert_eq!(json["warnings"][0]["kind"], "target_not_met");
+    assert_eq!(json["warnings"][0]["target_steps"], 1);
+    assert!(json["warnings"][0]["message"].as_str().unwrap().contains("within 1 steps"));
 }

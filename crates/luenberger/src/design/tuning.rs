@@ -173,8 +173,53 @@ pub struct TuneReport {
     pub kalman: TunePoint,
     /// The smallest factor meeting `target_steps`, if any.
     pub recommended: Option<f64>,
-    /// Warnings (factors that failed to place, targets not met, ...).
-    pub warnings: Vec<String>,
+    /// Factors that failed to place, a convergence target no factor meets.
+    #[serde(with = "crate::warning::serde_list")]
+    pub warnings: Vec<TuneWarning>,
+}
+
+/// Something a caller of [`tune`] should know: the sweep ran, but not every point of it did, or
+/// the recommendation is missing. `Display` is a sentence; [`TuneWarning::kind`] a stable
+/// snake_case name (the `kind` of its serde form, see [`crate::warning`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum TuneWarning {
+    /// The observer poles of this factor could not be placed; the point is left out of the sweep.
+    PlacementFailed {
+        /// The speed factor `N`.
+        factor: f64,
+        /// The placement error, as text.
+        error: String,
+    },
+    /// No factor of the sweep converges within the target, so nothing is recommended.
+    TargetNotMet {
+        /// [`TuneOptions::target_steps`].
+        target_steps: usize,
+    },
+}
+
+impl TuneWarning {
+    /// The stable snake_case name of the variant.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            TuneWarning::PlacementFailed { .. } => "placement_failed",
+            TuneWarning::TargetNotMet { .. } => "target_not_met",
+        }
+    }
+}
+
+impl std::fmt::Display for TuneWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TuneWarning::PlacementFailed { factor, error } => {
+                write!(f, "N = {factor}: placement failed: {error}")
+            }
+            TuneWarning::TargetNotMet { target_steps } => {
+                write!(f, "no factor in the sweep converges within {target_steps} steps")
+            }
+        }
+    }
 }
 
 /// Steps `k ≥ 0` until `‖E^k‖₂ ≤ tolerance`, or `None` beyond `max_steps` (or on overflow).
@@ -245,7 +290,7 @@ pub fn tune(
         let design = match observer_gain(model, &poles, options.form, &place_opts) {
             Ok(d) => d,
             Err(e) => {
-                warnings.push(format!("N = {factor}: placement failed: {e}"));
+                warnings.push(TuneWarning::PlacementFailed { factor, error: e.to_string() });
                 continue;
             }
         };
@@ -276,7 +321,7 @@ pub fn tune(
             .min_by(f64::total_cmp)
     });
     if let (Some(target), None) = (options.target_steps, recommended) {
-        warnings.push(format!("no factor in the sweep converges within {target} steps"));
+        warnings.push(TuneWarning::TargetNotMet { target_steps: target });
     }
     Ok(TuneReport { controller_poles: controller_poles.to_vec(), points, kalman, recommended, warnings })
 }
