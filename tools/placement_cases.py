@@ -1,7 +1,7 @@
 """Deterministic random pole-placement problems shared by the Rust tests and the Python tools.
 
 The generator is splitmix64 with uniform draws `(z >> 11) * 2**-53`; every float operation below
-is a single IEEE operation, so `crates/luenberger/tests/common/cases.rs` reproduces the same
+is a single IEEE operation, so `crates/luenberger/tests/common/mod.rs` (`SplitMix64`, `make_case`) reproduces the same
 matrices bit for bit. Keep both in sync.
 """
 import math
