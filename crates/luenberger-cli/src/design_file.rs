@@ -23,7 +23,7 @@
 //! with status 2 on it.
 
 use luenberger::discretize::{discretize, Method};
-use luenberger::{ContinuousStateSpace, DMatrix, DVector, DiscreteStateSpace, Model};
+use luenberger::{ContinuousStateSpace, DMatrix, DVector, DiscreteStateSpace, Model, StateOrder};
 use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -125,12 +125,24 @@ struct Typed<S> {
 pub struct ControllerSpec {
     /// Requested closed-loop poles.
     pub poles: Vec<PoleValue>,
-    /// Placement method name.
+    /// Placement method name, parsed by `PlacementMethod::from_str`.
     #[serde(default)]
-    pub method: Option<String>,
+    pub method: Option<Named<luenberger::PlacementMethod>>,
     /// `"continuous"` or `"discrete"`: the domain the poles are given in.
     #[serde(default)]
     pub poles_domain: Option<String>,
+}
+
+/// A name read from the file and parsed by the library's `FromStr` (the one parser the CLI and
+/// Python share) while the file is deserialized, so an unknown name carries its line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Named<T>(pub T);
+
+impl<'de, T: std::str::FromStr<Err = luenberger::Error>> Deserialize<'de> for Named<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map(Named).map_err(serde::de::Error::custom)
+    }
 }
 
 /// The `[observer]` section (see `commands/design.rs`).
@@ -146,12 +158,12 @@ pub struct ObserverSpec {
     /// All poles at zero (discrete only).
     #[serde(default)]
     pub deadbeat: Option<bool>,
-    /// `"predictor"` or `"current"`.
+    /// `"predictor"` or `"current"` (`"filter"`), parsed by the library's `ObserverForm::from_str`.
     #[serde(default)]
-    pub form: Option<String>,
-    /// Placement method name.
+    pub form: Option<Named<luenberger::ObserverForm>>,
+    /// Placement method name, parsed by `PlacementMethod::from_str`.
     #[serde(default)]
-    pub method: Option<String>,
+    pub method: Option<Named<luenberger::PlacementMethod>>,
     /// `"continuous"` or `"discrete"`: the domain the poles are given in.
     #[serde(default)]
     pub poles_domain: Option<String>,
@@ -397,10 +409,6 @@ pub fn load(path: &Path) -> Result<DesignFile, FileError> {
     let text = read_limited(path, MAX_FILE_BYTES)?;
     parse(path, &text)
 }
-
-/// `M0` counts as symmetric when `max |M0 − M0ᵀ| ≤ SYMMETRY_TOLERANCE · max |M0|` (rounding in
-/// numbers written with about 12 significant digits).
-pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
 
 /// Largest design file (and URDF, through the CLI) read: 16 MiB. A design file is a few hundred
 /// bytes and the largest robot description in common use a few megabytes; the limit keeps
@@ -653,7 +661,10 @@ impl DesignFile {
         let key = match &e {
             luenberger::Error::Shape { what, .. }
             | luenberger::Error::Empty { what }
-            | luenberger::Error::NonFinite { what, .. } => what.to_string(),
+            | luenberger::Error::NonFinite { what, .. }
+            | luenberger::Error::InvalidArgument { what, .. }
+            | luenberger::Error::NotPositiveDefinite { what, .. }
+            | luenberger::Error::Singular { what, .. } => what.to_string(),
             luenberger::Error::SampleTime(_) => "ts".to_string(),
             _ => "kind".to_string(),
         };
@@ -702,47 +713,13 @@ impl DesignFile {
     }
 
     fn joints_model(&self, j: &JointsSpec) -> Result<ContinuousStateSpace, FileError> {
-        let n = j.d.len();
-        if n == 0 {
-            return Err(self.error("model", "d", "needs at least one joint"));
-        }
-        if j.b.len() != n {
-            return Err(self.error(
-                "model",
-                "b",
-                format!("has {} entries but `d` has {n} (one per joint)", j.b.len()),
-            ));
-        }
-        for (key, v) in [("d", &j.d), ("b", &j.b)] {
-            if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(self.error("model", key, format!("entry {i} is not a finite number ({x})")));
-            }
-        }
-        let interleaved = match j.state_order.as_deref().unwrap_or("stacked") {
-            "stacked" => false,
-            "interleaved" => true,
-            other => {
-                return Err(self.error(
-                    "model",
-                    "state_order",
-                    format!(
-                        "unknown state order \"{other}\"; expected \"stacked\" ([q; q̇]) or \"interleaved\""
-                    ),
-                ))
-            }
+        let order: StateOrder = match j.state_order.as_deref() {
+            None => StateOrder::Stacked,
+            Some(name) => name
+                .parse()
+                .map_err(|e: luenberger::Error| self.error("model", "state_order", e.to_string()))?,
         };
-        let index = |i: usize| if interleaved { (2 * i, 2 * i + 1) } else { (i, n + i) };
-        let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
-        let mut b = DMatrix::<f64>::zeros(2 * n, n);
-        let mut c = DMatrix::<f64>::zeros(n, 2 * n);
-        for i in 0..n {
-            let (p, v) = index(i);
-            a[(p, v)] = 1.0;
-            a[(v, v)] = -j.d[i];
-            b[(v, i)] = j.b[i];
-            c[(i, p)] = 1.0;
-        }
-        ContinuousStateSpace::new(a, b, c, None).map_err(|e| self.model_error(e))
+        luenberger::joint_model(&j.d, &j.b, order).map_err(|e| self.model_error(e))
     }
 
     /// The linearization a `kind = "urdf"` model describes.
@@ -833,78 +810,9 @@ impl DesignFile {
     fn second_order_model(&self, s: &SecondOrderSpec) -> Result<ContinuousStateSpace, FileError> {
         let m0 = self.matrix("M0", &s.m0)?;
         let d0 = self.matrix("D0", &s.d0)?;
-        let n = m0.nrows();
-        let square = |key: &str, m: &DMatrix<f64>| -> Result<(), FileError> {
-            if m.nrows() != n || m.ncols() != n || n == 0 {
-                return Err(self.error(
-                    "model",
-                    key,
-                    format!("must be {n}x{n} (the size of M0), got {}x{}", m.nrows(), m.ncols()),
-                ));
-            }
-            if let Some(x) = m.iter().find(|x| !x.is_finite()) {
-                return Err(self.error("model", key, format!("has a non-finite entry ({x})")));
-            }
-            Ok(())
-        };
-        square("M0", &m0)?;
-        square("D0", &d0)?;
-        let k0 = match &s.k0 {
-            Some(k) => {
-                let k = self.matrix("K0", k)?;
-                square("K0", &k)?;
-                k
-            }
-            None => DMatrix::zeros(n, n),
-        };
-        // An inertia matrix is symmetric positive definite; anything else is not a mass matrix.
-        let asym = (&m0 - m0.transpose()).amax();
-        if asym > SYMMETRY_TOLERANCE * m0.amax() {
-            return Err(self.error(
-                "model",
-                "M0",
-                format!("must be symmetric (an inertia matrix); largest |M0 - M0ᵀ| entry is {asym:e}"),
-            ));
-        }
-        if m0.clone().cholesky().is_none() {
-            return Err(self.error("model", "M0", "must be positive definite (an inertia matrix)"));
-        }
-        let minv = m0.clone().lu().try_inverse().ok_or_else(|| {
-            self.error("model", "M0", "is singular (the inertia matrix must be invertible)")
-        })?;
-        if !minv.iter().all(|x| x.is_finite()) {
-            return Err(self.error("model", "M0", "is singular to working precision"));
-        }
-        let measured: Vec<usize> = s.measured.clone().unwrap_or_else(|| (0..n).collect());
-        if measured.is_empty() {
-            return Err(self.error("model", "measured", "needs at least one measured joint"));
-        }
-        for (k, &i) in measured.iter().enumerate() {
-            if i >= n {
-                return Err(self.error(
-                    "model",
-                    "measured",
-                    format!(
-                        "joint index {i} is out of range (the model has {n} joints, indices 0..{})",
-                        n - 1
-                    ),
-                ));
-            }
-            if measured[..k].contains(&i) {
-                return Err(self.error("model", "measured", format!("joint index {i} is listed twice")));
-            }
-        }
-        let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
-        a.view_mut((0, n), (n, n)).fill_with_identity();
-        a.view_mut((n, 0), (n, n)).copy_from(&(-&minv * &k0));
-        a.view_mut((n, n), (n, n)).copy_from(&(-&minv * &d0));
-        let mut b = DMatrix::<f64>::zeros(2 * n, n);
-        b.view_mut((n, 0), (n, n)).copy_from(&minv);
-        let mut c = DMatrix::<f64>::zeros(measured.len(), 2 * n);
-        for (row, &i) in measured.iter().enumerate() {
-            c[(row, i)] = 1.0;
-        }
-        ContinuousStateSpace::new(a, b, c, None).map_err(|e| self.model_error(e))
+        let k0 = s.k0.as_ref().map(|k| self.matrix("K0", k)).transpose()?;
+        luenberger::second_order_model(&m0, &d0, k0.as_ref(), s.measured.as_deref())
+            .map_err(|e| self.model_error(e))
     }
 }
 

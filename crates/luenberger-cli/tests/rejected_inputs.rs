@@ -83,7 +83,7 @@ fn mismatched_b_c_d() {
         "[model]\nkind = \"joints\"\nd = [1.0, 1.0]\nb = [5.0]\n[discretize]\nts = 0.1\n",
         Some(4),
         "model.b",
-        "has 1 entries",
+        "one per joint",
     );
 }
 
@@ -95,7 +95,7 @@ fn nan_and_inf() {
         "[model]\nkind = \"joints\"\nd = [1.0, inf]\nb = [5.0, 5.0]\n[discretize]\nts = 0.1\n",
         Some(3),
         "model.d",
-        "not a finite number",
+        "non-finite entry inf",
     );
     check(
         "inf_m0.toml",
@@ -149,7 +149,7 @@ fn empty_matrices() {
         "[model]\nkind = \"joints\"\nd = []\nb = []\n",
         Some(3),
         "model.d",
-        "at least one joint",
+        "is empty",
     );
 }
 
@@ -184,6 +184,13 @@ fn unknown_methods_kinds_and_keys() {
         None,
         "mass",
         "unknown field",
+    );
+    check(
+        "form.toml",
+        "[model]\nkind = \"joints\"\nd = [1.0]\nb = [5.0]\n[discretize]\nts = 0.1\n[observer]\npoles = [0.5, 0.4]\nform = \"kalman\"\n",
+        Some(9),
+        "observer.form",
+        "unknown observer form `kalman`; expected one of: predictor, current (filter)",
     );
     check(
         "order.toml",

@@ -147,3 +147,34 @@ pub fn controllability_report(
         .map_err(err)?;
     Ok(ControllabilityReport::new(report, dt))
 }
+
+/// The independent-joint model (`luenberger::joint_model`); returns (A, B, C).
+#[pyfunction]
+#[pyo3(signature = (d, b, state_order="stacked"))]
+pub fn joint_model<'py>(
+    py: Python<'py>,
+    d: Vec<f64>,
+    b: Vec<f64>,
+    state_order: &str,
+) -> PyResult<(Out2<'py>, Out2<'py>, Out2<'py>)> {
+    let order: luenberger::StateOrder = state_order.parse().map_err(err)?;
+    let s = luenberger::joint_model(&d, &b, order).map_err(err)?;
+    Ok((to_py(py, s.a()), to_py(py, s.b()), to_py(py, s.c())))
+}
+
+/// The second-order model `M0 q'' + D0 q' + K0 q = tau` (`luenberger::second_order_model`);
+/// returns (A, B, C).
+#[pyfunction]
+#[pyo3(signature = (m0, d0, k0=None, measured=None))]
+pub fn second_order_model<'py>(
+    py: Python<'py>,
+    m0: Array2<'py>,
+    d0: Array2<'py>,
+    k0: Option<Array2<'py>>,
+    measured: Option<Vec<usize>>,
+) -> PyResult<(Out2<'py>, Out2<'py>, Out2<'py>)> {
+    let k0 = k0.as_ref().map(mat);
+    let s = luenberger::second_order_model(&mat(&m0), &mat(&d0), k0.as_ref(), measured.as_deref())
+        .map_err(err)?;
+    Ok((to_py(py, s.a()), to_py(py, s.b()), to_py(py, s.c())))
+}

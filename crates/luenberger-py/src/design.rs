@@ -126,13 +126,8 @@ pub fn place<'py>(
 }
 
 fn observer_form(form: &str) -> PyResult<(ObserverForm, &'static str)> {
-    match form.trim().to_ascii_lowercase().as_str() {
-        "predictor" => Ok((ObserverForm::Predictor, "predictor")),
-        "current" | "filter" => Ok((ObserverForm::Current, "current")),
-        other => Err(LuenbergerError::new_err(format!(
-            "unknown observer form `{other}`; expected one of: predictor, current"
-        ))),
-    }
+    let f: ObserverForm = form.parse().map_err(err)?;
+    Ok((f, f.name()))
 }
 
 /// Observer gain for (A, C) by duality.

@@ -80,14 +80,9 @@ impl RuntimeObserver {
         let l = mat(&gain);
         luenberger::validate::dims("L", &l, Some(nx), Some(ny), "states x outputs").map_err(err)?;
         luenberger::validate::finite("L", &l).map_err(err)?;
-        let form = match form.trim().to_ascii_lowercase().as_str() {
-            "predictor" => luenberger_runtime::Form::Predictor,
-            "current" | "filter" => luenberger_runtime::Form::Current,
-            other => {
-                return Err(LuenbergerError::new_err(format!(
-                    "unknown observer form `{other}`; expected one of: predictor, current"
-                )))
-            }
+        let form = match form.parse::<luenberger::ObserverForm>().map_err(err)? {
+            luenberger::ObserverForm::Predictor => luenberger_runtime::Form::Predictor,
+            luenberger::ObserverForm::Current => luenberger_runtime::Form::Current,
         };
         let vec_or_zero = |v: Option<PyReadonlyArray1<'_, f64>>, n: usize| -> Vec<f64> {
             v.map_or_else(|| vec![0.0; n], |v| v.as_array().to_vec())
@@ -192,6 +187,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::obsv, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::observability_report, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::controllability_report, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::joint_model, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::second_order_model, m)?)?;
     m.add_function(wrap_pyfunction!(design::place, m)?)?;
     m.add_class::<RuntimeObserver>()?;
     m.add_function(wrap_pyfunction!(robot::linearize_urdf, m)?)?;

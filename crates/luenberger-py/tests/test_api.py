@@ -203,3 +203,31 @@ def test_byte_swapped_and_non_contiguous_arrays_are_accepted():
     np.testing.assert_allclose(r.gain, [[2.0, 3.0]], rtol=1e-12)
     big = np.asfortranarray(np.arange(16.0).reshape(4, 4))[::2, ::2]
     np.testing.assert_array_equal(luenberger.ctrb(big, [1.0, 0.0]), luenberger.ctrb(big.copy(), [1.0, 0.0]))
+
+
+def test_model_builders_match_the_hand_written_matrices_and_refuse_bad_input():
+    sys = luenberger.joint_model([1.0, 1.5], [2.0, 1.25])
+    A = np.array([[0, 0, 1, 0], [0, 0, 0, 1], [0, 0, -1, 0], [0, 0, 0, -1.5]])
+    B = np.array([[0, 0], [0, 0], [2, 0], [0, 1.25]])
+    assert np.array_equal(sys.A, A) and np.array_equal(sys.B, B) and sys.dt is None
+    inter = luenberger.joint_model([1.0, 1.5], [2.0, 1.25], state_order="interleaved")
+    assert inter.A[0, 1] == 1.0 and inter.A[1, 1] == -1.0 and inter.C[1, 2] == 1.0
+    M0 = np.array([[2.0, 0.5], [0.5, 1.0]])
+    D0, K0 = np.diag([0.3, 0.2]), np.diag([4.0, 1.0])
+    so = luenberger.second_order_model(M0, D0, K0, measured=[1])
+    Minv = np.linalg.inv(M0)
+    assert np.allclose(so.A[2:, :2], -Minv @ K0, rtol=1e-14) and np.allclose(so.B[2:], Minv, rtol=1e-14)
+    assert so.C.tolist() == [[0.0, 1.0, 0.0, 0.0]]
+    for bad in (
+        lambda: luenberger.joint_model([1.0], [1.0, 2.0]),
+        lambda: luenberger.joint_model([], []),
+        lambda: luenberger.joint_model([np.nan], [1.0]),
+        lambda: luenberger.joint_model([1.0], [1.0], state_order="zigzag"),
+        lambda: luenberger.second_order_model([[1.0, 0.5], [0.0, 1.0]], np.eye(2)),
+        lambda: luenberger.second_order_model([[1.0, 0.0], [0.0, -1.0]], np.eye(2)),
+        lambda: luenberger.second_order_model(np.eye(2), np.eye(2), measured=[2]),
+        lambda: luenberger.second_order_model(np.eye(2), np.eye(2), measured="0"),
+        lambda: luenberger.second_order_model(np.eye(2), np.eye(3)),
+    ):
+        with pytest.raises(luenberger.LuenbergerError):
+            bad()

@@ -57,7 +57,10 @@ pub use design::{
 };
 pub use discretize::{discretize, expm, Method};
 pub use error::{Error, Result};
-pub use model::{ContinuousStateSpace, DiscreteStateSpace, OperatingPoint, TimeDomain};
+pub use model::{
+    joint_model, second_order_model, ContinuousStateSpace, DiscreteStateSpace, OperatingPoint, StateOrder,
+    TimeDomain,
+};
 pub use nalgebra::{Complex, DMatrix, DVector};
 pub use verify::{
     mismatch_sweep, separation, simulate_observer, simulate_plant, simulate_reduced_observer, Encoder,

@@ -28,7 +28,7 @@ fn p4() -> Vec<Complex<f64>> {
 fn unknown_method_name() {
     let err = "KNV9".parse::<PlacementMethod>().unwrap_err();
     assert!(matches!(err, Error::UnknownMethod { .. }));
-    assert!(err.to_string().contains("auto, robust, schur, ackermann"));
+    assert!(err.to_string().contains("auto, robust, schur (varga), ackermann (acker)"));
 }
 
 #[test]

@@ -191,3 +191,59 @@ fn huge_entries_overflow_cleanly() {
     let e = expm(&dmatrix![-1e6, 1.0; 0.0, -1.0]).unwrap();
     assert!(e.iter().all(|x| x.is_finite()) && e[(0, 0)] == 0.0);
 }
+
+#[test]
+fn model_builders_name_the_offending_argument() {
+    use luenberger::{joint_model, second_order_model, StateOrder};
+    assert!(matches!(joint_model(&[], &[], StateOrder::Stacked), Err(Error::Empty { what: "d" })));
+    assert!(matches!(
+        joint_model(&[1.0], &[1.0, 2.0], StateOrder::Stacked),
+        Err(Error::Shape { what: "b", .. })
+    ));
+    assert!(matches!(
+        joint_model(&[1.0, f64::INFINITY], &[1.0, 1.0], StateOrder::Stacked),
+        Err(Error::NonFinite { what: "d", row: 1, .. })
+    ));
+    assert!(matches!("zigzag".parse::<StateOrder>(), Err(Error::UnknownMethod { what: "state order", .. })));
+    let eye = DMatrix::<f64>::identity(2, 2);
+    let nonsym = dmatrix![1.0, 0.5; 0.0, 1.0];
+    assert!(matches!(
+        second_order_model(&nonsym, &eye, None, None),
+        Err(Error::InvalidArgument { what: "M0", .. })
+    ));
+    let indefinite = dmatrix![1.0, 0.0; 0.0, -1.0];
+    assert!(matches!(
+        second_order_model(&indefinite, &eye, None, None),
+        Err(Error::NotPositiveDefinite { what: "M0", .. })
+    ));
+    let singular = dmatrix![1.0, 1.0; 1.0, 1.0];
+    assert!(matches!(
+        second_order_model(&singular, &eye, None, None),
+        Err(Error::Singular { what: "M0", .. })
+    ));
+    assert!(matches!(
+        second_order_model(&eye, &DMatrix::identity(3, 3), None, None),
+        Err(Error::Shape { what: "D0", .. })
+    ));
+    assert!(matches!(
+        second_order_model(&eye, &eye, None, Some(&[2])),
+        Err(Error::InvalidArgument { what: "measured", .. })
+    ));
+    assert!(matches!(
+        second_order_model(&eye, &eye, None, Some(&[0, 0])),
+        Err(Error::InvalidArgument { what: "measured", .. })
+    ));
+    assert!(matches!(
+        second_order_model(&eye, &eye, None, Some(&[])),
+        Err(Error::InvalidArgument { what: "measured", .. })
+    ));
+    // The lesson's arm, both orders: the same system up to the permutation of the states.
+    let s = joint_model(&[1.0, 1.5], &[2.0, 1.25], StateOrder::Stacked).unwrap();
+    let i = joint_model(&[1.0, 1.5], &[2.0, 1.25], StateOrder::Interleaved).unwrap();
+    let perm = [0usize, 2, 1, 3]; // stacked index -> interleaved index
+    for r in 0..4 {
+        for c in 0..4 {
+            assert_eq!(s.a()[(r, c)], i.a()[(perm[r], perm[c])]);
+        }
+    }
+}

@@ -21,7 +21,7 @@
 //! `poles_domain = "continuous"` says they are s-plane poles. Conventions: `u = −K x`, observer
 //! error dynamics `A − L C` (predictor) or `(I − M C) Ad` (current).
 
-use crate::design_file::{self, DesignFile, FileError, PoleValue};
+use crate::design_file::{self, DesignFile, FileError, Named, PoleValue};
 use crate::report;
 use crate::CliError;
 use clap::Args;
@@ -94,12 +94,12 @@ pub fn parse_complex(text: &str) -> Option<Complex<f64>> {
     (re.is_finite() && im.is_finite()).then_some(Complex::new(re, im))
 }
 
-fn method(file: &DesignFile, section: &str, name: &Option<String>) -> Result<PlaceOptions, FileError> {
+fn method(name: &Option<Named<PlacementMethod>>) -> PlaceOptions {
     let mut o = PlaceOptions::default();
-    if let Some(m) = name {
-        o.method = m.parse::<PlacementMethod>().map_err(|e| file.error(section, "method", e.to_string()))?;
+    if let Some(Named(m)) = name {
+        o.method = *m;
     }
-    Ok(o)
+    o
 }
 
 /// Maps s-plane poles to the design domain when `poles_domain = "continuous"` on a discrete design.
@@ -209,24 +209,14 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
     let mut controller_poles = None;
     if let Some(s) = ctrl {
         let p = map_domain(file, "controller", s.poles_domain.as_deref(), &s.poles, ts)?;
-        let o = method(file, "controller", &s.method)?;
+        let o = method(&s.method);
         controller = Some(state_feedback(&model, &p, &o).map_err(|e| section_error(file, "controller", e))?);
         controller_poles = Some(p);
     }
 
     let mut observer = None;
     if let Some(s) = obs {
-        let form = match s.form.as_deref() {
-            None | Some("predictor") => ObserverForm::Predictor,
-            Some("current") => ObserverForm::Current,
-            Some(other) => {
-                return Err(CliError::File(file.error(
-                    "observer",
-                    "form",
-                    format!("unknown form \"{other}\"; expected \"predictor\" or \"current\""),
-                )))
-            }
-        };
+        let form = s.form.map_or(ObserverForm::Predictor, |Named(f)| f);
         if form == ObserverForm::Current && ts.is_none() {
             return Err(CliError::File(file.error(
                 "observer",
@@ -265,7 +255,7 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
             }
             vec![Complex::new(0.0, 0.0); model.a().nrows()]
         };
-        let o = method(file, "observer", &s.method)?;
+        let o = method(&s.method);
         observer = Some(observer_gain(&model, &p, form, &o).map_err(|e| section_error(file, "observer", e))?);
     }
 

@@ -425,14 +425,11 @@ pub fn sweep(file: &DesignFile) -> Result<TuneReport, CliError> {
             Err(e) => return Err(e),
         },
     };
-    let form = match t.form.as_deref().unwrap_or("predictor") {
-        "predictor" => ObserverForm::Predictor,
-        "current" => ObserverForm::Current,
-        other => {
-            return Err(file
-                .error("tune", "form", format!("unknown form `{other}`; expected predictor or current"))
-                .into())
-        }
+    let form: ObserverForm = match t.form.as_deref() {
+        None => ObserverForm::Predictor,
+        Some(name) => name
+            .parse()
+            .map_err(|e: luenberger::Error| CliError::from(file.error("tune", "form", e.to_string())))?,
     };
     let velocity_states = match t.velocity_states {
         Some(v) => {

@@ -60,6 +60,8 @@ from ._normalize import vector
 __all__ = [
     "LuenbergerError",
     "StateSpace",
+    "joint_model",
+    "second_order_model",
     "PlacementResult",
     "ReducedObserverResult",
     "ObservabilityReport",
@@ -200,6 +202,62 @@ class StateSpace:
         p = self._C.shape[0]
         domain = "continuous" if self._dt is None else f"dt={self._dt!r}"
         return f"StateSpace(states={n}, inputs={m}, outputs={p}, {domain})"
+
+
+def _vector(x, name: str) -> list:
+    v = matrix(x, name, vector_as="column")
+    if v.shape[1] != 1:
+        raise LuenbergerError(f"{name} must be a 1-D list of numbers, got shape {v.shape}")
+    return v[:, 0].tolist()
+
+
+def joint_model(d, b, *, state_order: str = "stacked") -> StateSpace:
+    """The independent-joint model ``q_i'' = -d_i q_i' + b_i tau_i``, every position measured.
+
+    The state is ``[q; q']`` (``state_order="stacked"``) or ``[q1, q1', q2, q2', ...]``
+    (``"interleaved"``). The lesson's 2-DOF arm is ``d = [1, 1.5]``, ``b = [2, 1.25]``.
+
+    Examples
+    --------
+    >>> import luenberger
+    >>> sys = luenberger.joint_model([1.0, 1.5], [2.0, 1.25])
+    >>> sys.A.tolist()
+    [[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], [0.0, 0.0, -1.0, 0.0], [0.0, 0.0, 0.0, -1.5]]
+    >>> sys.C.tolist()
+    [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]]
+    """
+    order = _string(state_order, "state_order", '"stacked" or "interleaved"')
+    a, b_, c = _core.joint_model(_vector(d, "d"), _vector(b, "b"), order)
+    return StateSpace(a, b_, c)
+
+
+def second_order_model(M0, D0, K0=None, *, measured=None) -> StateSpace:
+    """The second-order model ``M0 q'' + D0 q' + K0 q = tau`` with state ``[q; q']``.
+
+    ``A = [[0, I], [-M0^-1 K0, -M0^-1 D0]]``, ``B = [[0], [M0^-1]]``; ``C`` selects the positions
+    of the ``measured`` joints (indices; all by default). ``M0`` must be symmetric positive
+    definite (an inertia matrix); ``K0`` defaults to zero.
+
+    Examples
+    --------
+    >>> import luenberger
+    >>> sys = luenberger.second_order_model([[2.0]], [[1.0]], [[8.0]])
+    >>> sys.A.tolist(), sys.B.ravel().tolist()
+    ([[0.0, 1.0], [-4.0, -0.5]], [0.0, 0.5])
+    """
+    if measured is not None:
+        if isinstance(measured, (str, bytes)):
+            raise LuenbergerError(f"measured must be a list of joint indices, got {measured!r}")
+        try:
+            items = list(measured)
+        except TypeError:
+            raise LuenbergerError(f"measured must be a list of joint indices, got {measured!r}") from None
+        bad = [i for i in items if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)) or i < 0]
+        if bad:
+            raise LuenbergerError(f"measured must hold non-negative joint indices; {bad[0]!r} is not one")
+        measured = [int(i) for i in items]
+    a, b, c = _core.second_order_model(matrix(M0, "M0"), matrix(D0, "D0"), optional_matrix(K0, "K0"), measured)
+    return StateSpace(a, b, c)
 
 
 def _model_dt(sys, dt, function: str):
@@ -361,7 +419,7 @@ def controllability(A, B=None, dt=None, *, rank_tol=None, pbh_tol=None, staircas
 
 
 def _method(method) -> str:
-    return _string(method, "method", "auto, robust, schur, ackermann")
+    return _string(method, "method", "auto, robust, schur (varga), ackermann (acker)")
 
 
 def place(A, B, poles=None, method: str = "auto", *, maxiter: Optional[int] = None, rtol: Optional[float] = None,

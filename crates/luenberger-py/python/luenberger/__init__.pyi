@@ -213,6 +213,15 @@ class Linearization:
 _System = Union[StateSpace, Linearization]
 
 @overload
+def joint_model(d: ArrayLike, b: ArrayLike, *, state_order: str = ...) -> StateSpace:
+    """The independent-joint model ``q_i'' = -d_i q_i' + b_i tau_i``, every position measured."""
+    ...
+
+def second_order_model(M0: ArrayLike, D0: ArrayLike, K0: Optional[ArrayLike] = ..., *,
+                       measured: Optional[Sequence[int]] = ...) -> StateSpace:
+    """``M0 q'' + D0 q' + K0 q = tau`` with state ``[q; q']``; ``C`` selects the measured positions."""
+    ...
+
 def c2d(
     A: ArrayLike,
     B: ArrayLike,

@@ -83,6 +83,44 @@ pub enum ObserverForm {
     Current,
 }
 
+impl ObserverForm {
+    /// Accepted names, as listed in error messages.
+    pub const NAMES: &'static str = "predictor, current (filter)";
+
+    /// The canonical name (the one design files and Python use).
+    pub fn name(self) -> &'static str {
+        match self {
+            ObserverForm::Predictor => "predictor",
+            ObserverForm::Current => "current",
+        }
+    }
+}
+
+impl std::fmt::Display for ObserverForm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ObserverForm {
+    type Err = crate::Error;
+
+    /// Parses a form name (case-insensitive): `"predictor"`, or `"current"` (also `"filter"`,
+    /// the Kalman-filter name of the same equations). The one parser for the CLI, design files
+    /// and Python.
+    fn from_str(s: &str) -> crate::Result<Self> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "predictor" => Ok(ObserverForm::Predictor),
+            "current" | "filter" => Ok(ObserverForm::Current),
+            _ => Err(crate::Error::UnknownMethod {
+                what: "observer form",
+                name: s.to_string(),
+                expected: ObserverForm::NAMES.to_string(),
+            }),
+        }
+    }
+}
+
 /// Pole-placement algorithm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]

@@ -4,8 +4,10 @@
 //! Everything downstream takes these types; constructors validate shapes and finiteness at the
 //! door (including through serde), so later stages trust their input.
 
+mod builders;
 pub(crate) mod domain;
 pub(crate) mod state_space;
 
+pub use self::builders::*;
 pub use self::domain::*;
 pub use self::state_space::*;

@@ -172,8 +172,26 @@ impl PlaceOptions {
     }
 }
 
+impl PlacementMethod {
+    /// Accepted names, as listed in error messages.
+    pub const NAMES: &'static str = "auto, robust, schur (varga), ackermann (acker)";
+
+    /// The canonical name.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlacementMethod::Auto => "auto",
+            PlacementMethod::Robust => "robust",
+            PlacementMethod::Schur => "schur",
+            PlacementMethod::Ackermann => "ackermann",
+            PlacementMethod::Riccati => "riccati",
+        }
+    }
+}
+
 impl FromStr for PlacementMethod {
     type Err = Error;
+    /// Parses a method name (case-insensitive). `"riccati"` is not a placement method and is
+    /// refused (a Riccati gain comes from `lqr` / `kalman`).
     fn from_str(name: &str) -> Result<Self> {
         match name.trim().to_ascii_lowercase().as_str() {
             "auto" => Ok(PlacementMethod::Auto),
@@ -183,7 +201,7 @@ impl FromStr for PlacementMethod {
             _ => Err(Error::UnknownMethod {
                 what: "pole-placement method",
                 name: name.to_string(),
-                expected: "auto, robust, schur, ackermann".to_string(),
+                expected: PlacementMethod::NAMES.to_string(),
             }),
         }
     }
