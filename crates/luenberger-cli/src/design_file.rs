@@ -187,7 +187,7 @@ impl<'de> Deserialize<'de> for PoleValue {
                 finite(x as f64, 0.0)
             }
             fn visit_str<E: serde::de::Error>(self, t: &str) -> Result<PoleValue, E> {
-                crate::commands::design::parse_complex(t).map(PoleValue).ok_or_else(|| {
+                parse_complex(t).map(PoleValue).ok_or_else(|| {
                     E::custom(format!("cannot read \"{t}\" as a finite number like \"-2+1j\""))
                 })
             }
@@ -386,6 +386,33 @@ pub struct DiscretizeSpec {
     /// Tustin prewarp frequency in rad/s.
     #[serde(default)]
     pub prewarp: Option<f64>,
+}
+
+/// Parses `"-2+1j"`, `"3j"`, `"-0.5"`, `"1-2i"` into a complex number.
+pub fn parse_complex(text: &str) -> Option<luenberger::Complex<f64>> {
+    let s: String = text.chars().filter(|c| !c.is_whitespace()).collect();
+    if s.is_empty() {
+        return None;
+    }
+    let Some(body) = s.strip_suffix('j').or_else(|| s.strip_suffix('i')) else {
+        return s.parse::<f64>().ok().filter(|x| x.is_finite()).map(|re| luenberger::Complex::new(re, 0.0));
+    };
+    // Split at the last sign that is not leading and not an exponent sign.
+    let bytes = body.as_bytes();
+    let split = (1..bytes.len())
+        .rev()
+        .find(|&i| (bytes[i] == b'+' || bytes[i] == b'-') && !matches!(bytes[i - 1], b'e' | b'E'));
+    let (re, im) = match split {
+        Some(i) => (&body[..i], &body[i..]),
+        None => ("0", body),
+    };
+    let re: f64 = re.parse().ok()?;
+    let im: f64 = match im {
+        "" | "+" => 1.0,
+        "-" => -1.0,
+        x => x.parse().ok()?,
+    };
+    (re.is_finite() && im.is_finite()).then_some(luenberger::Complex::new(re, im))
 }
 
 /// Reads and parses a design file (TOML, or JSON when the extension is `.json`).

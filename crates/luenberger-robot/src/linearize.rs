@@ -126,6 +126,26 @@ pub fn linearize(
     let measured_idx = measured_indices(model, options.measured.as_deref())?;
 
     aba_derivatives(model, ws, q0, &qd0, &tau0, options.damping)?;
+    // Finite inputs whose dynamics overflow f64 (e.g. q̇0 = 1e200: the Coriolis terms are
+    // quadratic in it): blame the operating point, not "matrix A has a non-finite entry".
+    if ws
+        .dqdd_dq
+        .iter()
+        .chain(ws.dqdd_dv.iter())
+        .chain(ws.qdd.iter())
+        .chain(ws.minv.iter())
+        .any(|x| !x.is_finite())
+    {
+        let (what, value) = [("q0", q0), ("qd0", &qd0), ("tau0", &tau0)]
+            .into_iter()
+            .map(|(w, v)| (w, v.amax()))
+            .fold(("q0", 0.0), |best, x| if x.1 > best.1 { x } else { best });
+        return Err(RobotError::InvalidValue {
+            what: format!("{what} (its largest entry)"),
+            value,
+            reason: "the joint-space dynamics overflow f64 at this operating point (the linearization would have non-finite entries); use smaller velocities or forces".to_string(),
+        });
+    }
 
     let mut a = DMatrix::zeros(2 * n, 2 * n);
     let mut b = DMatrix::zeros(2 * n, n);

@@ -113,6 +113,18 @@ pub enum Error {
         /// The PBH singular value.
         sigma_min: f64,
     },
+    /// A placement whose poles are so far from the model's scale that rounding erases the input's
+    /// influence on the modes still to be placed: the method would report an uncontrollable mode
+    /// that `(A, B)` does not have (issue 15 item 12). Not a property of the model.
+    #[error(
+        "the requested poles cannot be placed at working precision: after placing poles up to |p| = {largest:e} on a model of scale {model_scale:e} (|A| + |B|), rounding erases the input's influence on the remaining modes, although (A, B) has no such mode; request poles closer to the model's scale"
+    )]
+    PoleRange {
+        /// The largest requested pole magnitude.
+        largest: f64,
+        /// `‖A‖_F + ‖B‖_F` of the model.
+        model_scale: f64,
+    },
     /// A mode the output cannot see is not among the requested observer poles.
     #[error(
         "mode {mode} is unobservable (smallest singular value of [A - λI; C] is {sigma_min:e}) and is not among the requested observer poles"

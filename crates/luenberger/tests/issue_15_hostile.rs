@@ -66,12 +66,23 @@ fn overflowing_kalman_matrices_do_not_hang() {
     let r = observability(&s, &AnalysisOptions::default()).unwrap();
     assert!(r.kalman_time_scale > 1.0, "{r:?}");
     assert!(r.matrix_rank.singular_values.iter().all(|x| x.is_finite()));
-    // The (time-scaled) Kalman matrix has full rank; PBH and the staircase compare C (entries 1)
-    // with A (entries 1e200) and call every mode unobservable at working precision. The report
-    // says that the tests disagree instead of choosing silently.
+    // Distinct eigenvalues, every state seen: observable. The (time-scaled) Kalman matrix has full
+    // rank and the staircase, deciding on A and C scaled to unit size, agrees. PBH compares C
+    // (entries 1) with λI − A (entries 1e200) and calls every mode unobservable at working
+    // precision: the report says why the tests disagree instead of choosing silently.
     assert_eq!(r.matrix_rank.rank, 3);
+    assert!(r.holds && r.staircase_order == 3, "{r:?}");
     assert!(r.warnings.iter().any(|w| w.contains("overflow")), "{:?}", r.warnings);
-    assert!(r.warnings.iter().any(|w| w.contains("disagree")), "{:?}", r.warnings);
+    assert!(
+        r.warnings.iter().any(|w| w.contains("PBH") && w.contains("units of the output")),
+        "{:?}",
+        r.warnings
+    );
+    assert!(
+        !r.warnings.iter().any(|w| w.contains("Kalman matrix") && w.contains("disagree")),
+        "{:?}",
+        r.warnings
+    );
     assert!(r.modes.iter().all(|m| m.sigma_min.is_finite() && m.tolerance.is_finite()));
     let r = controllability(&s, &AnalysisOptions::default()).unwrap();
     assert!(r.matrix_rank.singular_values.iter().all(|x| x.is_finite()));
@@ -147,4 +158,64 @@ fn rank_verdicts_do_not_depend_on_the_state_scaling() {
     let s = sys(dmatrix![0.0, 1.0; 0.0, -1.0], dmatrix![0.0; 5.0], dmatrix![1.0, 0.0]);
     let r = observability(&s, &AnalysisOptions::default()).unwrap();
     assert!(r.state_scaling.is_none() && r.kalman_time_scale == 1.0);
+}
+
+#[test]
+fn euler_overflow_is_the_discretization_not_a_non_finite_a() {
+    // Item 12: I + A·Ts overflows although A and Ts are finite.
+    let s = sys(dmatrix![1e300], dmatrix![1.0], dmatrix![1.0]);
+    for method in
+        [luenberger::Method::ForwardEuler, luenberger::Method::BackwardEuler, luenberger::Method::Zoh]
+    {
+        match luenberger::discretize(&s, 1e10, method) {
+            Err(Error::Overflow { what }) => assert!(what.contains("discretization"), "{method:?}: {what}"),
+            other => panic!("{method:?}: {other:?}"),
+        }
+    }
+    let e = luenberger::discretize(&s, 1e10, luenberger::Method::ForwardEuler).unwrap_err();
+    assert!(e.to_string().contains("forward Euler") && !e.to_string().contains("non-finite entry"), "{e}");
+}
+
+#[test]
+fn poles_far_beyond_the_model_name_no_uncontrollable_mode() {
+    // Item 12: poles [−1e160, −1] on a double integrator. The pair is controllable; whatever the
+    // outcome, no message may name an uncontrollable mode.
+    let a = dmatrix![0.0, 1.0; 0.0, 0.0];
+    let b = dmatrix![0.0; 1.0];
+    assert!(
+        controllability(&sys(a.clone(), b.clone(), dmatrix![1.0, 0.0]), &AnalysisOptions::default())
+            .unwrap()
+            .holds
+    );
+    match place(&a, &b, &real(&[-1e160, -1.0]), &PlaceOptions::default()) {
+        Ok((k, report)) => {
+            assert!(k.iter().all(|x| x.is_finite()), "{k}");
+            for w in &report.warnings {
+                assert!(!w.contains("uncontrollable"), "{w}");
+            }
+        }
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                !msg.contains("uncontrollable") && !matches!(e, Error::UncontrollableMode { .. }),
+                "{msg}"
+            );
+        }
+    }
+}
+
+#[test]
+fn infinite_report_numbers_are_explicit_in_json() {
+    // Item 7: a rank-deficient Kalman matrix has condition = inf; JSON says "inf", not null, and
+    // reads back as inf.
+    let s = sys(dmatrix![-1.0, 0.0; 0.0, -2.0], dmatrix![1.0; 1.0], dmatrix![1.0, 0.0]);
+    let r = observability(&s, &AnalysisOptions::default()).unwrap();
+    assert!(!r.holds);
+    assert_eq!(r.matrix_rank.condition, f64::INFINITY, "{r:?}");
+    let json = serde_json::to_string(&r).unwrap();
+    assert!(json.contains("\"condition\":\"inf\""), "{json}");
+    assert!(!json.contains("\"condition\":null") && !json.contains("\"min_mode_sigma\":null"), "{json}");
+    let back: luenberger::PairReport = serde_json::from_str(&json).unwrap();
+    assert_eq!(back.matrix_rank.condition, f64::INFINITY);
+    assert_eq!(back.min_mode_sigma, r.min_mode_sigma);
 }

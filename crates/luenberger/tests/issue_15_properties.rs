@@ -30,20 +30,18 @@ fn report(a: &DMatrix<f64>, c: &DMatrix<f64>) -> luenberger::analysis::PairRepor
     observability(&s, &AnalysisOptions::default()).unwrap()
 }
 
-/// Scalings up to `2^±SPAN` should leave the verdict alone. Known failure (issue 15 item 5 is only
-/// partly fixed, so this property is `#[ignore]`d and run by hand with `--ignored`): clearly
-/// observable pairs scaled by `2^-27` (n = 2), or by `[2^-3, 2^8, 2^8, 2^10]` (n = 4), are called
-/// unobservable, because balancing cannot undo a scaling across a structural zero, the balancing
-/// is skipped below `2^BALANCE_SKIP_EXPONENT`, and the staircase tolerance is relative to
-/// `max(‖A‖, ‖C‖, 1)`. The issue's reproducer `[[0, 1e16], [0, 0]]` is decided right
-/// (tests/issue_15_hostile.rs).
+/// Scalings up to `2^±SPAN` leave the verdict alone: the analysis balances the pair (TB01ID
+/// style, with the one-sided states of a planted hidden mode given a scale-free size, see
+/// `analysis::balance`) and the staircase decides on A and C scaled to unit size. This property
+/// was `#[ignore]`d with counterexamples before that (a clearly observable 2-state pair scaled by
+/// `2^-27`: the balancing moved C to 7e-9, below the absolute tolerance; a 4-state pair scaled by
+/// `[2^-3, 2^8, 2^8, 2^10]`; the regression file keeps a third). Checked with 4000 cases by hand.
 const SPAN: i32 = 40;
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig::with_cases(256))]
 
     #[test]
-    #[ignore = "known failure, see SPAN: the staircase verdict moves under moderate diagonal scalings"]
     fn verdicts_are_invariant_under_diagonal_state_scaling(
         n in 2usize..5,
         entries in proptest::collection::vec(0.1f64..1.0, 30),
@@ -66,7 +64,7 @@ proptest! {
         let d: Vec<f64> = (0..n).map(|i| 2f64.powi(exps[i].clamp(-span, span))).collect();
         let a_s = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * d[j] / d[i]);
         let c_s = DMatrix::from_fn(1, n, |i, j| c[(i, j)] * d[j]);
-        prop_assert_eq!(verdict(&a_s, &c_s), want, "d = {:?}", d);
+        prop_assert_eq!(verdict(&a_s, &c_s), want, "d = {:?}\nA = {}\nC = {}\nscaled: {:?}", d, a, c, report(&a_s, &c_s));
         if hidden {
             prop_assert!(!want.0);
         }

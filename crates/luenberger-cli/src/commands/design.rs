@@ -67,33 +67,6 @@ pub struct DesignOutput {
     pub riccati: Option<crate::commands::tune::RiccatiSections>,
 }
 
-/// Parses `"-2+1j"`, `"3j"`, `"-0.5"`, `"1-2i"` into a complex number.
-pub fn parse_complex(text: &str) -> Option<Complex<f64>> {
-    let s: String = text.chars().filter(|c| !c.is_whitespace()).collect();
-    if s.is_empty() {
-        return None;
-    }
-    let Some(body) = s.strip_suffix('j').or_else(|| s.strip_suffix('i')) else {
-        return s.parse::<f64>().ok().filter(|x| x.is_finite()).map(|re| Complex::new(re, 0.0));
-    };
-    // Split at the last sign that is not leading and not an exponent sign.
-    let bytes = body.as_bytes();
-    let split = (1..bytes.len())
-        .rev()
-        .find(|&i| (bytes[i] == b'+' || bytes[i] == b'-') && !matches!(bytes[i - 1], b'e' | b'E'));
-    let (re, im) = match split {
-        Some(i) => (&body[..i], &body[i..]),
-        None => ("0", body),
-    };
-    let re: f64 = re.parse().ok()?;
-    let im: f64 = match im {
-        "" | "+" => 1.0,
-        "-" => -1.0,
-        x => x.parse().ok()?,
-    };
-    (re.is_finite() && im.is_finite()).then_some(Complex::new(re, im))
-}
-
 fn method(file: &DesignFile, section: &str, name: &Option<String>) -> Result<PlaceOptions, FileError> {
     let mut o = PlaceOptions::default();
     if let Some(m) = name {
@@ -359,7 +332,7 @@ fn verdict(holds: bool) -> &'static str {
 
 #[cfg(test)]
 mod tests {
-    use super::parse_complex;
+    use crate::design_file::parse_complex;
     use luenberger::Complex;
 
     #[test]

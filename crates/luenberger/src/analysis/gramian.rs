@@ -104,7 +104,8 @@ fn solve(a: &DMatrix<f64>, q: &DMatrix<f64>, domain: TimeDomain) -> Result<DMatr
     let (u, t) = linalg::real_schur(a)?;
     // A computed eigenvalue at the boundary (an integrator) may land a rounding error inside it;
     // the same allowance as the observability analysis keeps it out.
-    let allowance = f64::EPSILON.sqrt() * a.iter().map(|x| x * x).sum::<f64>().sqrt().max(1.0);
+    let allowance = super::observability::DEFAULT_RELATIVE_TOLERANCE
+        * a.iter().map(|x| x * x).sum::<f64>().sqrt().max(1.0);
     for lambda in linalg::eigenvalues(a)? {
         if !domain.is_stable_with_margin(lambda, allowance) {
             return Err(Error::Unstable { eigenvalue: lambda, requirement: domain.requirement() });

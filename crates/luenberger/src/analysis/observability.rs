@@ -137,10 +137,71 @@ pub struct RankReport {
     /// The `required`-th largest singular value, the one that decides full rank (0 when the
     /// matrix has fewer singular values than `required`).
     pub sigma_min: f64,
-    /// `σ_max / sigma_min` (infinite when `sigma_min = 0`).
+    /// `σ_max / sigma_min` (infinite when `sigma_min = 0`). JSON has no infinity: serialized as
+    /// the string `"inf"` then (see [`non_finite_as_string`]), never as `null`.
+    #[serde(with = "non_finite_as_string")]
     pub condition: f64,
     /// `rank == required`.
     pub full_rank: bool,
+}
+
+/// `√eps = 2^-26`, the relative size of the default tolerances of the analysis: PBH
+/// (`√eps · (‖[A; C]‖_F + |λ|)`), staircase (`√eps·max(‖A‖_F, ‖B‖_F, 1)`) and stability
+/// (`√eps·max(1, ‖A‖_F)`); see [`AnalysisOptions`] for why `√eps`. The gramians use the same
+/// stability allowance.
+pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1.490_116_119_384_765_6e-8;
+
+/// A full-rank Kalman matrix whose condition number `σ_max/σ_min` exceeds this gets a warning:
+/// the verdict is then sensitive to scaling (at `1e12` a relative perturbation of `1e-4` of the
+/// data can already lose the rank at working precision).
+pub const CONDITION_WARNING: f64 = 1e12;
+
+/// Serde for report numbers that may be infinite (issue 15 item 7): a finite value is a JSON
+/// number; `±inf` and NaN, which `serde_json` would silently write as `null`, are the strings
+/// `"inf"`, `"-inf"` and `"nan"`. Reading accepts both forms. Used with `#[serde(with = ...)]`.
+pub mod non_finite_as_string {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes `x` as a number, or as `"inf"`, `"-inf"`, `"nan"`.
+    ///
+    /// # Errors
+    /// The serializer's.
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_finite() {
+            s.serialize_f64(*x)
+        } else if x.is_nan() {
+            s.serialize_str("nan")
+        } else if *x > 0.0 {
+            s.serialize_str("inf")
+        } else {
+            s.serialize_str("-inf")
+        }
+    }
+
+    /// Reads a number or one of the strings `"inf"`, `"-inf"`, `"nan"` (also `"infinity"`,
+    /// any case).
+    ///
+    /// # Errors
+    /// Any other string or type.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Repr {
+            Number(f64),
+            Text(String),
+        }
+        match Repr::deserialize(d)? {
+            Repr::Number(x) => Ok(x),
+            Repr::Text(t) => match t.to_ascii_lowercase().as_str() {
+                "inf" | "+inf" | "infinity" | "+infinity" => Ok(f64::INFINITY),
+                "-inf" | "-infinity" => Ok(f64::NEG_INFINITY),
+                "nan" => Ok(f64::NAN),
+                other => Err(serde::de::Error::custom(format!(
+                    "expected a number, \"inf\", \"-inf\" or \"nan\", not \"{other}\""
+                ))),
+            },
+        }
+    }
 }
 
 /// Largest number of entries a Kalman matrix formed by [`ctrb`] or [`obsv`] may have: `2^24`
@@ -192,52 +253,126 @@ fn rank_report_of(
 /// harmless (the scaling found so far is used) and LAPACK's `gebal` needs far fewer in practice.
 pub const MAX_BALANCE_SWEEPS: usize = 64;
 
-/// Balancing that would rescale no state by more than `2^BALANCE_SKIP_EXPONENT` (1024) is not
-/// applied: the pair is then analysed as given, so that the reported singular values are those of
+/// Balancing whose scaling spreads less than `2^BALANCE_SKIP_EXPONENT` (1024; `max d / min d`,
+/// a common factor only scales C) is not applied: the pair is then analysed as given, so that the reported singular values are those of
 /// the user's matrices. A scaling that mild cannot move the `√eps`-relative tolerances across a
 /// decision of a well-posed problem; the badly scaled pairs that fool unbalanced rank decisions
 /// (issue 15: `A = [[0, 1e16], [0, 0]]`) need factors of `2^27` and more.
 pub const BALANCE_SKIP_EXPONENT: i32 = 10;
+
+/// Largest exponent `k` of one rescaling `2^k` in [`balance`] (`2^1023` is the largest power of two;
+/// a ratio of finite norms can ask for more). A state needing more gets it over several sweeps.
+pub const BALANCE_MAX_STEP: i32 = 500;
+
+/// Rounds of [`balance`]: each round balances the states that have both a row and a column
+/// (off the diagonal) and then gives the one-sided states their scale (see there). Bounded; two
+/// rounds reach the fixed point in practice, the rest is a safety margin.
+pub const MAX_BALANCE_ROUNDS: usize = 4;
+
+/// gebal's rule: a state is rescaled only when the new row and column norms satisfy
+/// `c'² + r'² < BALANCE_IMPROVEMENT · (c² + r²)`, a clear improvement, so the sweeps terminate.
+pub const BALANCE_IMPROVEMENT: f64 = 0.95;
+
+/// When the PBH count and the staircase disagree and `‖C‖/‖A‖` (observability form, after
+/// balancing) is beyond `2^±PBH_SCALE_EXPONENT` (1024), the warning names that ratio as the cause:
+/// the PBH singular values of `[λI − A; C]` are not invariant under a scalar factor of `C`, the
+/// staircase verdict (decided on the pair scaled to unit size) is.
+pub const PBH_SCALE_EXPONENT: i32 = 10;
 
 /// Diagonal state scaling `d` (powers of two) that balances the pair `(A, C)` in the manner of
 /// SLICOT `TB01ID` / LAPACK `gebal`: for each state the norm of its column of `[A; C]` and of its row
 /// of `A` (diagonal excluded) are brought within a factor of two of each other. The balanced pair
 /// is `(D⁻¹ A D, C D)`; it has the same eigenvalues and the same observability structure, and it
 /// is (up to the power-of-two rounding) the same pair whatever diagonal scaling the input had, so
-/// rank decisions made on it are invariant under diagonal state scaling. States with a zero row or
-/// column are left alone. The controllability form passes `(Aᵀ, Bᵀ)`.
+/// rank decisions made on it are invariant under diagonal state scaling. The controllability form
+/// passes `(Aᵀ, Bᵀ)`.
+///
+/// A state whose column of `[A; C]` (or whose row of `A`) is zero off the diagonal cannot be
+/// balanced that way: its scale is free (e.g. a mode that nothing observes, in the form
+/// `a[(j, i)] = 0`, `c[i] = 0`), and left as given it carries an arbitrary scale into the norms
+/// the tolerances are relative to (issue 15 item 5). Such a one-sided state is scaled so that its
+/// nonzero side has the root-mean-square size of the balanced two-sided part's off-diagonal
+/// entries (1 when there is none), which again does not depend on the input's scaling. States
+/// with neither a row nor a column are left alone.
 pub fn balance(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Vec<f64> {
     let n = a.nrows();
     let mut ab = a.clone();
     let mut cb = c.clone();
     let mut d = vec![1.0_f64; n];
-    for _ in 0..MAX_BALANCE_SWEEPS {
-        let mut changed = false;
+    let norms = |ab: &DMatrix<f64>, cb: &DMatrix<f64>, i: usize| {
+        let col = ((0..n).filter(|&j| j != i).map(|j| ab[(j, i)].powi(2)).sum::<f64>()
+            + cb.column(i).norm_squared())
+        .sqrt();
+        let row = (0..n).filter(|&j| j != i).map(|j| ab[(i, j)].powi(2)).sum::<f64>().sqrt();
+        (col, row)
+    };
+    let apply = |ab: &mut DMatrix<f64>, cb: &mut DMatrix<f64>, d: &mut [f64], i: usize, f: f64| {
+        d[i] *= f;
+        ab.column_mut(i).scale_mut(f);
+        cb.column_mut(i).scale_mut(f);
+        ab.row_mut(i).scale_mut(1.0 / f);
+    };
+    for _ in 0..MAX_BALANCE_ROUNDS {
+        let before = d.clone();
+        for _ in 0..MAX_BALANCE_SWEEPS {
+            let mut changed = false;
+            for i in 0..n {
+                let (col, row) = norms(&ab, &cb, i);
+                if !(col > 0.0 && row > 0.0 && col.is_finite() && row.is_finite()) {
+                    continue;
+                }
+                // f = 2^k with col·f ≈ row/f.
+                let k =
+                    ((0.5 * (row / col).log2()).round() as i32).clamp(-BALANCE_MAX_STEP, BALANCE_MAX_STEP);
+                if k == 0 {
+                    continue;
+                }
+                let f = 2f64.powi(k);
+                if (col * f).powi(2) + (row / f).powi(2) >= BALANCE_IMPROVEMENT * (col * col + row * row) {
+                    continue;
+                }
+                apply(&mut ab, &mut cb, &mut d, i, f);
+                changed = true;
+            }
+            if !changed {
+                break;
+            }
+        }
+        // The reference size: RMS of the off-diagonal entries among two-sided states.
+        let two_sided: Vec<usize> = (0..n)
+            .filter(|&i| {
+                let (col, row) = norms(&ab, &cb, i);
+                col > 0.0 && row > 0.0
+            })
+            .collect();
+        let (sum, count) = two_sided
+            .iter()
+            .flat_map(|&i| two_sided.iter().map(move |&j| (i, j)))
+            .filter(|&(i, j)| i != j && ab[(i, j)] != 0.0)
+            .fold((0.0_f64, 0usize), |(s, k), (i, j)| (s + ab[(i, j)].powi(2), k + 1));
+        let reference = if count > 0 { (sum / count as f64).sqrt() } else { 1.0 };
         for i in 0..n {
-            let col = ((0..n).filter(|&j| j != i).map(|j| ab[(j, i)].powi(2)).sum::<f64>()
-                + cb.column(i).norm_squared())
-            .sqrt();
-            let row = (0..n).filter(|&j| j != i).map(|j| ab[(i, j)].powi(2)).sum::<f64>().sqrt();
-            if !(col > 0.0 && row > 0.0 && col.is_finite() && row.is_finite()) {
+            let (col, row) = norms(&ab, &cb, i);
+            let side = match (col > 0.0, row > 0.0) {
+                (true, false) => col,
+                (false, true) => row,
+                _ => continue,
+            };
+            if !(side.is_finite() && reference.is_finite() && reference > 0.0) {
                 continue;
             }
-            // f = 2^k with col·f ≈ row/f.
-            let k = (0.5 * (row / col).log2()).round() as i32;
+            // The nonzero side holds up to n − 1 (+ outputs) entries: compare its RMS.
+            let entries = if col > 0.0 { n - 1 + cb.nrows() } else { n - 1 }.max(1) as f64;
+            let k = ((reference / (side / entries.sqrt())).log2().round() as i32)
+                .clamp(-BALANCE_MAX_STEP, BALANCE_MAX_STEP);
             if k == 0 {
                 continue;
             }
-            let f = 2f64.powi(k);
-            // Apply only a clear improvement (gebal's 0.95 rule), so the sweeps terminate.
-            if (col * f).powi(2) + (row / f).powi(2) >= 0.95 * (col * col + row * row) {
-                continue;
-            }
-            d[i] *= f;
-            ab.column_mut(i).scale_mut(f);
-            cb.column_mut(i).scale_mut(f);
-            ab.row_mut(i).scale_mut(1.0 / f);
-            changed = true;
+            // A column grows with f, a row shrinks with it.
+            let f = if col > 0.0 { 2f64.powi(k) } else { 2f64.powi(-k) };
+            apply(&mut ab, &mut cb, &mut d, i, f);
         }
-        if !changed {
+        if d == before {
             break;
         }
     }
@@ -429,7 +564,7 @@ pub fn pbh_modes(
         .into_iter()
         .map(|lambda| {
             let sigma_min = linalg::pbh_sigma_min(a, c, lambda)?;
-            let tol = tolerance.unwrap_or_else(|| f64::EPSILON.sqrt() * (scale + lambda.norm()));
+            let tol = tolerance.unwrap_or_else(|| DEFAULT_RELATIVE_TOLERANCE * (scale + lambda.norm()));
             Ok(ModeReport {
                 eigenvalue: lambda,
                 sigma_min,
@@ -483,6 +618,8 @@ pub struct PairReport {
     /// The rounding allowance added to the margin (see [`AnalysisOptions::stability_tolerance`]).
     pub stability_tolerance: f64,
     /// Smallest PBH singular value over all modes: how close the pair is to losing the property.
+    /// Serialized like [`RankReport::condition`] (it is finite for every model with a state).
+    #[serde(with = "non_finite_as_string")]
     pub min_mode_sigma: f64,
     /// The diagonal state scaling `d` of the balanced pair `(D⁻¹ A D, C D)` on which every number
     /// and decision of this report was made (see [`balance`]); `None` when the pair was analysed
@@ -594,9 +731,20 @@ fn analyze_pair(
         });
     }
     // Decide on the balanced pair when balancing matters (see [`balance`]); report the scaling.
-    let d = balance(a, c);
-    let limit = 2f64.powi(BALANCE_SKIP_EXPONENT);
-    let state_scaling = if d.iter().all(|&x| x <= limit && x >= 1.0 / limit) { None } else { Some(d) };
+    let original = (a, c);
+    let mut d = balance(a, c);
+    // Only the spread of `d` matters to A (a common factor scales C alone): skip on the spread,
+    // and take out the common factor (the power of two nearest the geometric mean) so that C
+    // keeps its size.
+    let (lo, hi) = d.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    let state_scaling = if n == 0 || hi / lo <= 2f64.powi(BALANCE_SKIP_EXPONENT) {
+        None
+    } else {
+        let mean_exp = (d.iter().map(|x| x.log2()).sum::<f64>() / n as f64).round() as i32;
+        let common = 2f64.powi(mean_exp);
+        d.iter_mut().for_each(|x| *x /= common);
+        Some(d)
+    };
     let (a_bal, c_bal);
     let (a, c) = match &state_scaling {
         None => (a, c),
@@ -606,18 +754,37 @@ fn analyze_pair(
             (&a_bal, &c_bal)
         }
     };
+    // A scaling so extreme that the balanced pair overflows: analyse the pair as given.
+    let (a, c, state_scaling) = if a.iter().chain(c.iter()).all(|x| x.is_finite()) {
+        (a, c, state_scaling)
+    } else {
+        (original.0, original.1, None)
+    };
     let (kalman_sv, kalman_time_scale) = kalman_singular_values(a, c)?;
     let matrix_rank = rank_report_of(kalman_sv, n * c.nrows(), n, n, opts.rank_tolerance)?;
     let stability_tolerance = opts
         .stability_tolerance
-        .unwrap_or_else(|| f64::EPSILON.sqrt() * linalg::frobenius(a.iter()).max(1.0));
+        .unwrap_or_else(|| DEFAULT_RELATIVE_TOLERANCE * linalg::frobenius(a.iter()).max(1.0));
     let effective_margin = opts.stability_margin + stability_tolerance;
     let modes = pbh_modes(a, c, domain, opts.pbh_tolerance, effective_margin)?;
-    let stair = staircase_controllability(&a.transpose(), &c.transpose(), opts.staircase_tolerance)?;
+    // Observability of (A, C) is that of (αA, γC) for any α, γ ≠ 0. With the default tolerance the
+    // staircase decides on A and C each scaled by a power of two to unit size, so that its
+    // tolerance `√eps·max(‖A‖, ‖C‖, 1)` is relative to both and the verdict does not depend on the
+    // units of time or of the output (nor, after balancing, of the states). A user tolerance is
+    // absolute: it applies to the pair as analysed.
+    let (alpha, gamma) = match opts.staircase_tolerance {
+        Some(_) => (1.0, 1.0),
+        None => (unit_scale(a), unit_scale(c)),
+    };
+    let stair = staircase_controllability(
+        &(a.transpose() * alpha),
+        &(c.transpose() * gamma),
+        opts.staircase_tolerance,
+    )?;
     let order = stair.order;
     let hidden_modes = if order < n {
         let a22 = stair.a.view((order, order), (n - order, n - order)).into_owned();
-        linalg::eigenvalues(&a22)?
+        linalg::eigenvalues(&a22)?.into_iter().map(|l| l / alpha).collect()
     } else {
         Vec::new()
     };
@@ -651,12 +818,21 @@ fn analyze_pair(
     }
     let lost = modes.iter().filter(|m| m.verdict == ModeVerdict::Lost).count();
     if lost != n - order {
+        // PBH compares the size of C with that of λI − A; the staircase decides scale-free.
+        let ratio = linalg::frobenius(c.iter()) / linalg::frobenius(a.iter());
+        let why = if ratio.is_finite() && ratio > 0.0 && ratio.log2().abs() > f64::from(PBH_SCALE_EXPONENT) {
+            format!(
+                "the PBH singular values compare C with λI − A and ‖C‖/‖A‖ = {ratio:.1e}, so they depend on the units of the output; the staircase decides on the pair scaled to unit size"
+            )
+        } else {
+            "repeated or nearly repeated eigenvalues make PBH counting ambiguous".to_string()
+        };
         warnings.push(format!(
-            "the PBH test marks {lost} mode(s) as {weak}, the staircase decomposition {} (repeated or nearly repeated eigenvalues make PBH counting ambiguous)",
+            "the PBH test marks {lost} mode(s) as {weak}, the staircase decomposition {} ({why})",
             n - order
         ));
     }
-    if matrix_rank.condition > 1e12 && matrix_rank.full_rank {
+    if matrix_rank.condition > CONDITION_WARNING && matrix_rank.full_rank {
         warnings.push(format!(
             "the {} matrix is badly conditioned (condition {:.1e}); the verdict is sensitive to scaling",
             if property == Property::Observability { "observability" } else { "controllability" },
@@ -681,6 +857,20 @@ fn analyze_pair(
         kalman_time_scale,
         warnings,
     })
+}
+
+/// Largest `|k|` of the unit scaling `2^k` (keeps `2^k` a normal double; the guarded
+/// decompositions rescale what remains).
+const UNIT_SCALE_MAX_EXPONENT: i32 = 1000;
+
+/// The power of two `2^k` with `‖2^k m‖_F` in `[1, 2)`; 1 for a zero matrix. Exact scaling.
+fn unit_scale(m: &DMatrix<f64>) -> f64 {
+    let f = linalg::frobenius(m.iter());
+    if f > 0.0 && f.is_finite() {
+        2f64.powi((-f.log2().floor() as i32).clamp(-UNIT_SCALE_MAX_EXPONENT, UNIT_SCALE_MAX_EXPONENT))
+    } else {
+        1.0
+    }
 }
 
 /// An orthogonal staircase (Kalman) decomposition.
@@ -729,7 +919,7 @@ pub struct Staircase {
 pub fn staircase_controllability(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: Option<f64>) -> Result<Staircase> {
     let n = check_pair(a, "B", b, true)?;
     let fro = |m: &DMatrix<f64>| linalg::frobenius(m.iter());
-    let tolerance = tol.unwrap_or_else(|| f64::EPSILON.sqrt() * fro(a).max(fro(b)).max(1.0));
+    let tolerance = tol.unwrap_or_else(|| DEFAULT_RELATIVE_TOLERANCE * fro(a).max(fro(b)).max(1.0));
     let mut at = a.clone();
     let mut bt = b.clone();
     let mut z = DMatrix::<f64>::identity(n, n);
@@ -839,4 +1029,12 @@ pub fn uncontrollable_modes(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Vec<Co
         return Ok(Vec::new());
     }
     linalg::eigenvalues(&s.a.view((s.order, s.order), (n - s.order, n - s.order)).into_owned())
+}
+
+#[cfg(test)]
+mod constant_tests {
+    #[test]
+    fn the_default_relative_tolerance_is_the_square_root_of_eps() {
+        assert_eq!(super::DEFAULT_RELATIVE_TOLERANCE, f64::EPSILON.sqrt());
+    }
 }

@@ -176,6 +176,11 @@ pub fn discretize(sys: &ContinuousStateSpace, ts: f64, method: Method) -> Result
         }
         None => (Cow::Borrowed(sys.b()), Cow::Borrowed(sys.d())),
     };
+    // A·Ts or B·Ts beyond f64: no method can form the discrete model (and the exponential would
+    // blame its own input block).
+    if sys.a().iter().chain(b_ext.iter()).any(|x| !(x * ts).is_finite()) {
+        return Err(Error::Overflow { what: overflow_stage(method) });
+    }
     let (ad, bd_ext, cd, dd_ext) = match method {
         Method::Zoh => zoh(sys.a(), &b_ext, sys.c(), &d_ext, ts)?,
         Method::Foh => foh(sys.a(), &b_ext, sys.c(), &d_ext, ts)?,
@@ -189,6 +194,11 @@ pub fn discretize(sys: &ContinuousStateSpace, ts: f64, method: Method) -> Result
         Method::ForwardEuler => gbt(sys.a(), &b_ext, sys.c(), &d_ext, ts, 0.0)?,
         Method::BackwardEuler => gbt(sys.a(), &b_ext, sys.c(), &d_ext, ts, 1.0)?,
     };
+    // An overflow inside the transform (e.g. `I + A Ts` with A·Ts beyond f64) is the
+    // discretization's, not a non-finite entry of the user's A: say so, naming the method.
+    if ad.iter().chain(bd_ext.iter()).chain(cd.iter()).chain(dd_ext.iter()).any(|x| !x.is_finite()) {
+        return Err(Error::Overflow { what: overflow_stage(method) });
+    }
     // The discrete drift and its feed-through are the last columns of Bd, Dd when there is one.
     let (bd, dd, drift_d) = if drift.is_some() {
         let drift_d = (bd_ext.column(m).into_owned(), dd_ext.column(m).into_owned());
@@ -207,6 +217,17 @@ pub fn discretize(sys: &ContinuousStateSpace, ts: f64, method: Method) -> Result
             }
             out.with_operating_point(op_d)
         }
+    }
+}
+
+/// What overflowed, for [`Error::Overflow`] from [`discretize`].
+fn overflow_stage(method: Method) -> &'static str {
+    match method {
+        Method::Zoh => "the zero-order-hold discretization exp([A B; 0 0] Ts) (reduce ts)",
+        Method::Foh => "the first-order-hold discretization (matrix exponential; reduce ts)",
+        Method::Tustin { .. } => "the Tustin discretization (I - A Ts/2)^-1 (I + A Ts/2) (reduce ts)",
+        Method::ForwardEuler => "the forward Euler discretization Ad = I + A Ts, Bd = B Ts (reduce ts)",
+        Method::BackwardEuler => "the backward Euler discretization (I - A Ts)^-1 (reduce ts)",
     }
 }
 

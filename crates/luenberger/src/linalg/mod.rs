@@ -55,10 +55,25 @@ fn finite_max_abs<T: ComplexField<RealField = f64>>(stage: &'static str, m: &DMa
     Ok(max_abs)
 }
 
+/// QR sweeps per eigenvalue allowed to nalgebra's iterations (Schur, SVD): far beyond the two or
+/// three a convergent problem needs.
+pub const SWEEPS_PER_EIGENVALUE: usize = 100;
+
+/// Double steps per eigenvalue allowed to the Hessenberg fast path before it gives up and falls
+/// back to the guarded Schur path (the 30 of LAPACK's `dhseqr`/EISPACK `hqr`).
+pub const HESSENBERG_STEPS_PER_EIGENVALUE: usize = 30;
+
+/// Iteration counts (per eigenvalue) at which the Hessenberg fast path takes an exceptional shift
+/// (EISPACK `hqr`), and the shift's coefficients: `x = y = 0.75·s`, `w = −0.4375·s²` with `s` the
+/// size of the last two subdiagonal entries.
+const EXCEPTIONAL_SHIFT_AT: [usize; 2] = [10, 20];
+const EXCEPTIONAL_SHIFT_X: f64 = 0.75;
+const EXCEPTIONAL_SHIFT_W: f64 = -0.4375;
+
 /// Iteration bound handed to nalgebra's QR iteration. nalgebra's own `Schur::new` iterates without a
-/// bound; we never do. 100 sweeps per eigenvalue is far beyond what a convergent problem needs.
+/// bound; we never do ([`SWEEPS_PER_EIGENVALUE`] per eigenvalue).
 pub fn schur_iteration_bound(n: usize) -> usize {
-    100 * n.max(1)
+    SWEEPS_PER_EIGENVALUE * n.max(1)
 }
 
 /// The guarded singular value decomposition (real or complex): finite input, bounded iteration,
@@ -283,7 +298,7 @@ pub fn eigenvalues_with_hints(a: &DMatrix<f64>, hints: &[Complex<f64>]) -> Resul
     let mut h: Vec<f64> = (0..n * n).map(|k| hm[(k / n, k % n)]).collect();
     let hints: Vec<Complex<f64>> =
         hints.iter().copied().filter(|z| z.re.is_finite() && z.im.is_finite()).collect();
-    match hessenberg_qr(&mut h, n, 30 * n, &hints) {
+    match hessenberg_qr(&mut h, n, HESSENBERG_STEPS_PER_EIGENVALUE * n, &hints) {
         Some(ev) => Ok(ev),
         None => eigenvalues(a),
     }
@@ -399,16 +414,16 @@ fn hessenberg_qr(
                         w = 0.0;
                     }
                 }
-            } else if its == 10 || its == 20 {
+            } else if EXCEPTIONAL_SHIFT_AT.contains(&its) {
                 // Exceptional shift.
                 shift += x;
                 for i in 0..=nn {
                     h[at(i, i)] -= x;
                 }
                 let s = h[at(nn, nn - 1)].abs() + h[at(nn - 1, nn - 2)].abs();
-                x = 0.75 * s;
+                x = EXCEPTIONAL_SHIFT_X * s;
                 y = x;
-                w = -0.4375 * s * s;
+                w = EXCEPTIONAL_SHIFT_W * s * s;
             }
             its += 1;
             steps += 1;

@@ -12,6 +12,11 @@
 
 use nalgebra::DMatrix;
 
+/// A swap is accepted when the new lower-left block has norm at most
+/// `SWAP_RESIDUAL_FACTOR · eps · ‖T‖` (LAPACK `dlaexc` accepts `10·eps·‖T‖` on its 4x4 problem;
+/// the direct method here leaves more rounding, and a larger residual is a swap that failed).
+pub(crate) const SWAP_RESIDUAL_FACTOR: f64 = 1e3;
+
 /// The matrices a similarity `Z` must be applied to: `T ← Zᵀ T Z`, `Q ← Q Z`, and the
 /// placement's `B̃ ← Zᵀ B̃`, `K̃ ← K̃ Z`.
 pub(crate) struct SchurState {
@@ -92,7 +97,7 @@ impl SchurState {
         self.rotate(j, &z);
         // The new lower-left block (rows j+q.., cols j..j+q) must vanish.
         let resid = self.t.view((j + q, j), (p, q)).norm();
-        if !(resid <= 1e3 * f64::EPSILON * scale) {
+        if !(resid <= SWAP_RESIDUAL_FACTOR * f64::EPSILON * scale) {
             (self.t, self.q, self.b, self.k) = saved;
             return false;
         }

@@ -466,6 +466,14 @@ pub fn place(
             check_uncontrollable(a, b, poles, options)?;
             return Err(e);
         }
+        // A "mode" the pair does not have: the poles are beyond what rounding lets the method
+        // place (issue 15 item 12, poles [−1e160, −1] on a double integrator).
+        Err(Error::UncontrollableMode { .. }) if crate::analysis::uncontrollable_modes(a, b)?.is_empty() => {
+            return Err(Error::PoleRange {
+                largest: poles.iter().map(|p| p.norm()).fold(0.0, f64::max),
+                model_scale: linalg::frobenius(a.iter()) + linalg::frobenius(b.iter()),
+            });
+        }
         Err(e) => return Err(e),
     };
     let report = build_report(a, b, basis.rank, poles, method, outcome.clone_meta(), &outcome.gain, options)?;
