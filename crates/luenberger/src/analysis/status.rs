@@ -45,8 +45,9 @@ pub enum AnalysisWarning {
         /// Dimension of the observable (controllable) part of the staircase form.
         staircase_order: usize,
     },
-    /// The PBH test and the staircase decomposition count different numbers of lost modes
-    /// (repeated or nearly repeated eigenvalues make the PBH count ambiguous).
+    /// The PBH test and the staircase decomposition (whose verdict is used) count different
+    /// numbers of lost modes: repeated or nearly repeated eigenvalues make the PBH count
+    /// ambiguous, or the output is scaled far from the state matrix (`output_scale`).
     PbhDisagreement {
         /// Observability or controllability.
         property: Property,
@@ -54,6 +55,12 @@ pub enum AnalysisWarning {
         pbh_lost: usize,
         /// Dimension of the hidden part of the staircase form.
         staircase_hidden: usize,
+        /// `‖C‖_F / ‖A‖_F` (observability form, after balancing) when it is beyond
+        /// `2^±PBH_SCALE_EXPONENT` ([`crate::analysis::PBH_SCALE_EXPONENT`]): the PBH singular
+        /// values of `[λI − A; C]` then depend on the units of the output, the staircase (decided
+        /// on the pair scaled to unit size) does not. `None` otherwise.
+        #[serde(default)]
+        output_scale: Option<f64>,
     },
     /// The Kalman matrix has full rank but is badly conditioned: the verdict is sensitive to
     /// scaling.
@@ -96,12 +103,16 @@ impl fmt::Display for AnalysisWarning {
                     "the rank of the Kalman matrix ({kalman_rank} of {states}) and the staircase decomposition ({word} part of dimension {staircase_order}, the verdict used) disagree: the pair is close to {weak} or badly scaled"
                 )
             }
-            AnalysisWarning::PbhDisagreement { property, pbh_lost, staircase_hidden } => {
+            AnalysisWarning::PbhDisagreement { property, pbh_lost, staircase_hidden, output_scale } => {
                 let (_, weak, _) = words(*property);
-                write!(
-                    f,
-                    "the PBH test marks {pbh_lost} mode(s) as {weak}, the staircase decomposition {staircase_hidden} (repeated or nearly repeated eigenvalues make PBH counting ambiguous)"
-                )
+                write!(f, "the PBH test marks {pbh_lost} mode(s) as {weak}, the staircase decomposition {staircase_hidden} (")?;
+                match output_scale {
+                    Some(ratio) => write!(
+                        f,
+                        "the PBH singular values compare C with λI − A and ‖C‖/‖A‖ = {ratio:.1e}, so they depend on the units of the output; the staircase decides on the pair scaled to unit size)"
+                    ),
+                    None => write!(f, "repeated or nearly repeated eigenvalues make PBH counting ambiguous)"),
+                }
             }
             AnalysisWarning::IllConditioned { property, condition } => {
                 let (_, _, noun) = words(*property);
