@@ -16,6 +16,15 @@ Cases:
   CAREX/DAREX collections exercise: singular A, nearly singular R (cheap control), a nearly
   unstabilizable unstable mode, badly scaled states, a closed-loop pole near the boundary.
   (They are built here, not copied from the SLICOT benchmark files.)
+* slicot_carex_* / slicot_darex_*: the SLICOT benchmark collections for the Riccati solvers
+  (SB02OD's test problems): CAREX (routine BB01AD; Benner, Laub, Mehrmann, SPC 95_22) and DAREX
+  (routine BB02AD; Abels, Benner, SLICOT Working Note 1999-16). The examples with a closed-form
+  solution are used, several at the parameter values where they become ill-conditioned (the
+  collections' "increasingly ill-conditioned / badly scaled as eps -> ..." examples). Their
+  matrices are rebuilt here from the definitions in the collections, and the closed-form solution
+  is stored as x_exact (the anchor where scipy or slycot are the less accurate). For these cases
+  the Kalman anchors are on the dual estimator problem (A^T, G = I, C = B^T, QN = Q, RN = R),
+  stored as a_est, whose covariance is the same X.
 
 Run from the repository root: python3 tools/gen_riccati_fixtures.py
 """
@@ -23,6 +32,9 @@ import datetime
 import json
 import os
 import sys
+
+# One BLAS thread: the anchors' last bits do not depend on the machine's core count.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np
 import scipy
@@ -107,6 +119,108 @@ def ill_cases():
     return out
 
 
+def _v():
+    """The orthogonal symmetric V = I - (2/3) ones(3, 3) of CAREX 2.6 and DAREX 2.4."""
+    return np.eye(3) - 2.0 / 3.0 * np.ones((3, 3))
+
+
+def slicot_cases():
+    """(name, source, case, discrete, x_exact) of the CAREX/DAREX examples with a closed-form X."""
+    out = []
+    one = np.eye(1)
+
+    def case(a, b, q, r, s=None):
+        return dict(a=np.asarray(a, float), b=np.asarray(b, float), q=np.asarray(q, float),
+                    r=np.asarray(r, float), s=s)
+
+    # CAREX 1.1 (Laub 1979, Ex. 1): double integrator, Q = diag(1, 2).
+    out.append(("slicot_carex_1_1", "CAREX 1.1 (Laub 1979, Ex. 1)",
+                case([[0, 1], [0, 0]], [[0], [1]], np.diag([1.0, 2.0]), one), False,
+                np.array([[2.0, 1.0], [1.0, 2.0]])))
+    # CAREX 1.2 (Laub 1979, Ex. 2): uncontrollable-unobservable data.
+    q = np.array([[9.0, 6.0], [6.0, 4.0]])
+    out.append(("slicot_carex_1_2", "CAREX 1.2 (Laub 1979, Ex. 2)",
+                case([[4, 3], [-4.5, -3.5]], [[1], [-1]], q, one), False, (1 + np.sqrt(2)) * q))
+    # CAREX 2.1 (Arnold/Laub 1984, Ex. 1): (A, B) unstabilizable as eps -> 0.
+    for eps in (1e-2, 1e-6):
+        t = np.hypot(1.0, eps)
+        x12 = 1.0 / (2.0 + t)
+        x = np.array([[(1 + t) / eps**2, x12], [x12, (1 - eps * x12) * (1 + eps * x12) / 4]])
+        out.append((f"slicot_carex_2_1_eps{eps:g}", f"CAREX 2.1 (Arnold/Laub 1984, Ex. 1), eps = {eps:g}",
+                    case(np.diag([1.0, -2.0]), [[eps], [0]], np.ones((2, 2)), one), False, x))
+    # CAREX 2.3 (Kenney/Laub/Wette 1989, Ex. 2): ill-conditioned as eps -> oo.
+    for eps in (1.0, 1e6):
+        t = np.sqrt(1 + 2 * eps)
+        out.append((f"slicot_carex_2_3_eps{eps:g}", f"CAREX 2.3 (Kenney/Laub/Wette 1989, Ex. 2), eps = {eps:g}",
+                    case([[0, eps], [0, 0]], [[0], [1]], np.eye(2), one), False,
+                    np.array([[t / eps, 1.0], [1.0, t]])))
+    # CAREX 2.4 (Bai/Qian 1994): ill-conditioned Hamiltonian as eps -> 0.
+    for eps in (1.0, 1e-7):
+        t = eps + 1
+        x11 = (2 * t + np.sqrt(2) * (np.sqrt(t * t + 1) + eps)) / 2
+        x12 = x11 / (x11 - t)
+        out.append((f"slicot_carex_2_4_eps{eps:g}", f"CAREX 2.4 (Bai/Qian 1994), eps = {eps:g}",
+                    case([[t, 1], [1, t]], np.eye(2), eps**2 * np.eye(2), np.eye(2)), False,
+                    np.array([[x11, x12], [x12, x11]])))
+    # CAREX 2.5 (Laub 1992, H-infinity problem, Hamiltonian eigenvalues +-eps +-i); Q indefinite.
+    for eps in (0.5, 1e-3):
+        q = np.array([[4 * eps - 11, 2 * eps - 5], [2 * eps - 5, 2 * eps - 2]])
+        out.append((f"slicot_carex_2_5_eps{eps:g}", f"CAREX 2.5 (Laub 1992), eps = {eps:g}",
+                    case([[3 - eps, 1], [4, 2 - eps]], [[1], [1]], q, one), False,
+                    np.array([[2.0, 1.0], [1.0, 1.0]])))
+    # CAREX 2.6 (Petkov et al. 1987): increasingly badly scaled Hamiltonian as eps -> oo.
+    v = _v()
+    for eps in (1.0, 1e6):
+        t = eps * eps
+        x = v @ np.diag([t + np.sqrt(t * t + 1), 2 * t + np.sqrt(4 * t * t + eps),
+                         3 * t + eps * np.sqrt(9 * t + 1)]) @ v
+        out.append((f"slicot_carex_2_6_eps{eps:g}", f"CAREX 2.6 (Petkov et al. 1987), eps = {eps:g}",
+                    case(v @ np.diag([eps, 2 * eps, 3 * eps]) @ v, np.eye(3), v @ np.diag([1 / eps, 1.0, eps]) @ v,
+                         eps * np.eye(3)), False, x))
+    # DAREX 1.3 (Jonckheere 1981).
+    out.append(("slicot_darex_1_3", "DAREX 1.3 (Jonckheere 1981)",
+                case([[0, 1], [0, 0]], [[0], [1]], [[1, 2], [2, 4]], one), True,
+                np.array([[1.0, 2.0], [2.0, 2 + np.sqrt(5)]])))
+    # DAREX 2.1 (Laub 1979, Ex. 2): uncontrollable-unobservable data, eigenvalue 1 of A.
+    q = np.array([[9.0, 6.0], [6.0, 4.0]])
+    for r in (1.0, 1e6):
+        out.append((f"slicot_darex_2_1_r{r:g}", f"DAREX 2.1 (Laub 1979, Ex. 2), R = {r:g}",
+                    case([[4, 3], [-4.5, -3.5]], [[1], [-1]], q, [[r]]), True, (1 + np.sqrt(1 + 4 * r)) / 2 * q))
+    # DAREX 2.3: increasingly badly scaled as eps -> oo.
+    for eps in (1e3, 1e6):
+        out.append((f"slicot_darex_2_3_eps{eps:g}", f"DAREX 2.3, eps = {eps:g}",
+                    case([[0, eps], [0, 0]], [[0], [1]], np.eye(2), one), True, np.diag([1.0, 1 + eps * eps])))
+    # DAREX 2.4 (Petkov et al. 1989): increasingly bad scaling as eps -> oo.
+    for eps in (1.0, 1e6):
+        x = v @ np.diag([eps, eps * (1 + np.sqrt(5)) / 2, eps * (9 + np.sqrt(85)) / 2]) @ v
+        out.append((f"slicot_darex_2_4_eps{eps:g}", f"DAREX 2.4 (Petkov et al. 1989), eps = {eps:g}",
+                    case(v @ np.diag([0.0, 1.0, 3.0]) @ v, np.eye(3), eps * np.eye(3), eps * np.eye(3)), True, x))
+    # DAREX 2.5 (Pappas et al. 1980, paper machine): ill-conditioned as tau -> oo (D = K = 1, r = 0.25).
+    for tau in (1e2, 1e8):
+        t = 1.0 / tau
+        beta, alpha, r = t, 1 - t, 0.25
+        a = np.zeros((4, 4))
+        a[0, 0] = alpha
+        a[1, 0] = a[2, 1] = a[3, 2] = 1.0
+        b = np.zeros((4, 1))
+        b[0, 0] = beta
+        cq = np.zeros((1, 4))
+        cq[0, 3] = 1.0
+        b2 = beta * beta
+        tmp = r * (alpha + 1) * (alpha - 1) + b2
+        x = np.eye(4)
+        x[0, 0] = (tmp + np.sqrt(tmp * tmp + 4 * b2 * r)) / 2 / b2
+        out.append((f"slicot_darex_2_5_tau{tau:g}", f"DAREX 2.5 (Pappas et al. 1980), tau = {tau:g}",
+                    case(a, b, cq.T @ cq, [[r]]), True, x))
+    # DAREX 4.1 (Pappas et al. 1980, Ex. 3), scalable: shift matrix, X = diag(1, ..., n).
+    for n in (10, 50):
+        b = np.zeros((n, 1))
+        b[-1, 0] = 1.0
+        out.append((f"slicot_darex_4_1_n{n}", f"DAREX 4.1 (Pappas et al. 1980, Ex. 3), n = {n}",
+                    case(np.diag(np.ones(n - 1), 1), b, np.eye(n), one), True, np.diag(np.arange(1.0, n + 1))))
+    return out
+
+
 def attempt(f):
     """The anchor's answer, or the error it raised (stored as a string)."""
     try:
@@ -134,7 +248,8 @@ def solve(case, discrete):
     if v is not None:
         out["k_lqr"], out["x_lqr"], out["e_lqr"] = rows(v[0]), rows(v[1]), cplx(v[2])
     errors["lqr"] = err
-    v, err = attempt(lambda: le(a, g, c, qn, rn))
+    a_est = case.get("a_est", a)
+    v, err = attempt(lambda: le(a_est, g, c, qn, rn))
     if v is not None:
         out["l_lqe"], out["p_lqe"], out["e_lqe"] = rows(v[0]), rows(v[1]), cplx(v[2])
     errors["lqe"] = err
@@ -142,7 +257,7 @@ def solve(case, discrete):
     return out
 
 
-def record(name, source, case, discrete):
+def record(name, source, case, discrete, x_exact=None):
     out = {
         "name": name,
         "source": source,
@@ -150,8 +265,12 @@ def record(name, source, case, discrete):
         "a": rows(case["a"]), "b": rows(case["b"]), "q": rows(case["q"]), "r": rows(case["r"]),
         "c": rows(case["c"]), "g": rows(case["g"]), "qn": rows(case["qn"]), "rn": rows(case["rn"]),
     }
+    if case.get("a_est") is not None:
+        out["a_est"] = rows(case["a_est"])
     if case["s"] is not None:
         out["s"] = rows(case["s"])
+    if x_exact is not None:
+        out["x_exact"] = rows(x_exact)
     out.update(solve(case, discrete))
     return out
 
@@ -178,6 +297,11 @@ def main():
             if name == "ill_near_boundary" and not discrete:
                 continue
             cases.append(record(name + ("_d" if discrete else "_c"), "constructed ill-conditioned case", case, discrete))
+    for name, source, case, discrete, x_exact in slicot_cases():
+        # The dual estimator problem: lqe/dlqe(A^T, I, B^T, Q, R) has covariance X.
+        case.update(a_est=case["a"].T.copy(), g=np.eye(case["a"].shape[0]), c=case["b"].T.copy(),
+                    qn=case["q"], rn=case["r"])
+        cases.append(record(name, "SLICOT benchmark collection: " + source, case, discrete, x_exact))
     doc = {
         "provenance": {
             "script": "tools/gen_riccati_fixtures.py",

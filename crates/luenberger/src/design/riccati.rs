@@ -69,12 +69,19 @@ pub const SDA_NEAR_CONVERGED: f64 = 1e-8;
 /// Relative change below which the doubling stops at once.
 pub const SDA_CONVERGED: f64 = 1e-15;
 
+/// The doubling stops only once `‖A_k‖₁ ≤ SDA_A_DECAY · max(‖A₀‖₁, 1)` as well: `A_k` decays like
+/// `ρ^{2^k}` (`ρ` the closed-loop spectral radius), and a small relative change of `H` alone can
+/// hide a slow mode whose share of `X` is tiny (a closed-loop pole near the boundary in a
+/// direction where `X` is small, CAREX 2.4). The bound is the square root of the working
+/// precision: one more step squares it.
+pub const SDA_A_DECAY: f64 = 1.5e-8;
+
 /// Scaled residual above which Newton refinement steps are taken.
 pub const REFINE_ABOVE: f64 = 1e-14;
 
 /// Bound on the Newton refinement steps after the doubling (each one solves a Lyapunov/Stein
 /// equation); a step is kept only if it lowers the residual.
-pub const MAX_REFINEMENT_STEPS: usize = 6;
+pub const MAX_REFINEMENT_STEPS: usize = 12;
 
 /// Largest state dimension for which Newton refinement is attempted: the Bartels–Stewart solvers
 /// cost `O(n⁴)`, so above this the doubling's result is returned as is.
@@ -403,23 +410,27 @@ pub(crate) fn solve(
         None => (a.clone(), q_sym.clone()),
     };
 
+    // Scaling X = σ X' balances the two quadratic-term weights: X' solves the same equation in
+    // (Ã, σ G, Q̃ / σ), σ a power of two (exact) near √(‖Q̃‖_F / ‖G‖_F). Badly scaled problems
+    // (CAREX 2.6: ‖G‖ = 1e−6, ‖Q‖ = 1e6) otherwise lose the stabilizing solution in the doubling.
+    let sigma = weight_scaling(&g, &q_t);
+    let (g_s, q_s) = if sigma == 1.0 { (g.clone(), q_t.clone()) } else { (&g * sigma, &q_t / sigma) };
     let doubled = match domain {
-        TimeDomain::Discrete => sda(a_t.clone(), g.clone(), q_t.clone()),
-        TimeDomain::Continuous => cayley(&a_t, &g, &q_t).and_then(|(a0, g0, h0)| sda(a0, g0, h0)),
-    };
+        TimeDomain::Discrete => sda(a_t.clone(), g_s, q_s),
+        TimeDomain::Continuous => cayley(&a_t, &g_s, &q_s).and_then(|(a0, g0, h0)| sda(a0, g0, h0)),
+    }
+    .map(|(x, steps)| if sigma == 1.0 { (x, steps) } else { (x * sigma, steps) });
     let (mut x, iterations) = match doubled {
         Ok(v) if v.0.iter().all(|e| e.is_finite()) => v,
         Ok(_) => return Err(diagnose(&a_t, b, &q_t, domain, problem, "the doubling overflowed".to_string())),
         Err(e) => return Err(diagnose(&a_t, b, &q_t, domain, problem, e.to_string())),
     };
 
-    let residual_of = |x: &DMatrix<f64>| -> Result<f64> {
-        match domain {
-            TimeDomain::Discrete => dare_residual(a, b, &q_sym, &r_sym, s, x),
-            TimeDomain::Continuous => care_residual(a, b, &q_sym, &r_sym, s, x),
-        }
-    };
-    let mut residual = residual_of(&x).unwrap_or(f64::INFINITY);
+    // The scaled residual (the formula of `dare_residual` / `care_residual`) and the gain come
+    // from the same products, so each candidate is scored once and the winner keeps its gain.
+    let score = |x: &DMatrix<f64>| residual_and_gain(a, b, &q_sym, &r_sym, s, x, domain);
+    let mut scored = score(&x);
+    let mut residual = scored.as_ref().map_or(f64::INFINITY, |v| v.0);
     let mut refinement_steps = 0;
     if n <= REFINE_MAX_STATES {
         for _ in 0..MAX_REFINEMENT_STEPS {
@@ -427,18 +438,28 @@ pub(crate) fn solve(
                 break;
             }
             let Ok(candidate) = newton_step(&a_t, &g, &q_t, &x, domain) else { break };
-            let r_new = residual_of(&candidate).unwrap_or(f64::INFINITY);
+            let new = score(&candidate);
+            let r_new = new.as_ref().map_or(f64::INFINITY, |v| v.0);
             let improved = r_new < residual;
             if !improved {
                 break;
             }
             x = candidate;
             residual = r_new;
+            scored = new;
             refinement_steps += 1;
         }
     }
 
-    let gain = gain_of(a, b, &r_sym, s, &x, domain)?;
+    let gain = match scored {
+        Some((_, k)) => k,
+        None => {
+            return Err(Error::Singular {
+                what: "R + Bᵀ X B (the solution is not positive semidefinite enough)",
+                rcond: 0.0,
+            })
+        }
+    };
     let closed = a - b * &gain;
     let closed_loop_eigenvalues = linalg::eigenvalues_only(&closed)?;
     let mut warnings = Vec::new();
@@ -489,6 +510,17 @@ pub(crate) fn solve(
     })
 }
 
+/// The power of two nearest `√(‖Q‖_F / ‖G‖_F)` (1 when either is zero or the ratio is not finite).
+fn weight_scaling(g: &DMatrix<f64>, q: &DMatrix<f64>) -> f64 {
+    let (gn, qn) = (g.norm(), q.norm());
+    let ratio = (qn / gn).sqrt();
+    if gn > 0.0 && qn > 0.0 && ratio.is_finite() && ratio > 0.0 {
+        2f64.powi(ratio.log2().round() as i32)
+    } else {
+        1.0
+    }
+}
+
 fn sym(m: &DMatrix<f64>) -> DMatrix<f64> {
     (m + m.transpose()) * 0.5
 }
@@ -497,14 +529,39 @@ fn norm1(m: &DMatrix<f64>) -> f64 {
     m.column_iter().map(|c| c.iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max)
 }
 
-/// The doubling iteration on the standard symplectic form; returns `(X, steps)`.
+/// In-place `(M + Mᵀ) / 2`.
+fn symmetrize(m: &mut DMatrix<f64>) {
+    let n = m.nrows();
+    for j in 0..n {
+        for i in (j + 1)..n {
+            let v = 0.5 * (m[(i, j)] + m[(j, i)]);
+            m[(i, j)] = v;
+            m[(j, i)] = v;
+        }
+    }
+}
+
+/// `‖X − Y‖₁` without a temporary.
+fn norm1_diff(x: &DMatrix<f64>, y: &DMatrix<f64>) -> f64 {
+    x.column_iter()
+        .zip(y.column_iter())
+        .map(|(cx, cy)| cx.iter().zip(cy.iter()).map(|(u, v)| (u - v).abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// The doubling iteration on the standard symplectic form; returns `(X, steps)`. Every buffer
+/// is allocated once before the loop (the LU factorization of `W` takes its own copy).
 fn sda(mut a: DMatrix<f64>, mut g: DMatrix<f64>, mut h: DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
     let n = a.nrows();
     let mut w = DMatrix::<f64>::zeros(n, n);
     let mut rhs = DMatrix::<f64>::zeros(n, 2 * n);
     let mut a_next = DMatrix::<f64>::zeros(n, n);
+    let mut g_next = DMatrix::<f64>::zeros(n, n);
+    let mut h_next = DMatrix::<f64>::zeros(n, n);
+    let mut a_tr = DMatrix::<f64>::zeros(n, n);
     let mut tmp = DMatrix::<f64>::zeros(n, n);
     let mut near = false;
+    let a_bound = SDA_A_DECAY * norm1(&a).max(1.0);
     for step in 1..=SDA_MAX_ITERATIONS {
         // W = I + G H
         w.gemm(1.0, &g, &h, 0.0);
@@ -523,27 +580,29 @@ fn sda(mut a: DMatrix<f64>, mut g: DMatrix<f64>, mut h: DMatrix<f64>) -> Result<
         a_next.gemm(1.0, &a, &wa, 0.0);
         // G₊ = G + A (W⁻¹ G) Aᵀ
         tmp.gemm(1.0, &a, &wg, 0.0);
-        let mut g_next = g.clone();
-        g_next.gemm(1.0, &tmp, &a.transpose(), 1.0);
+        a_tr.tr_copy_from(&a);
+        g_next.copy_from(&g);
+        g_next.gemm(1.0, &tmp, &a_tr, 1.0);
         // H₊ = H + Aᵀ H (W⁻¹ A)
         tmp.gemm(1.0, &h, &wa, 0.0);
-        let mut h_next = h.clone();
+        h_next.copy_from(&h);
         h_next.gemm_tr(1.0, &a, &tmp, 1.0);
-        let g_next = sym(&g_next);
-        let h_next = sym(&h_next);
-        let diff = norm1(&(&h_next - &h));
+        symmetrize(&mut g_next);
+        symmetrize(&mut h_next);
+        let diff = norm1_diff(&h_next, &h);
         let size = norm1(&h_next);
         if !size.is_finite() {
             return Err(Error::Overflow { what: "the doubling iteration" });
         }
         std::mem::swap(&mut a, &mut a_next);
-        g = g_next;
-        h = h_next;
+        std::mem::swap(&mut g, &mut g_next);
+        std::mem::swap(&mut h, &mut h_next);
         let rel = if size > 0.0 { diff / size } else { diff };
-        if rel <= SDA_CONVERGED || near || norm1(&a) == 0.0 {
+        let a_norm = norm1(&a);
+        if near || a_norm == 0.0 || (rel <= SDA_CONVERGED && a_norm <= a_bound) {
             return Ok((h, step));
         }
-        near = rel <= SDA_NEAR_CONVERGED;
+        near = rel <= SDA_NEAR_CONVERGED && a_norm <= a_bound;
     }
     Err(Error::NoConvergence { algorithm: "structure-preserving doubling", iterations: SDA_MAX_ITERATIONS })
 }
@@ -672,30 +731,44 @@ fn balanced_solve(
     Ok(DMatrix::from_fn(n, n, |i, j| y[(i, j)] * d[i] * d[j]))
 }
 
-fn gain_of(
+/// The scaled residual (the formulas of [`dare_residual`] and [`care_residual`]) and the gain
+/// `K` of a candidate `X`, from shared products and one Cholesky factorization of `R + Bᵀ X B`
+/// (DARE) or `R` (CARE); `None` when that matrix is not positive definite.
+fn residual_and_gain(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
     r: &DMatrix<f64>,
     s: Option<&DMatrix<f64>>,
     x: &DMatrix<f64>,
     domain: TimeDomain,
-) -> Result<DMatrix<f64>> {
-    let mut rhs = match domain {
-        TimeDomain::Discrete => b.transpose() * x * a,
-        TimeDomain::Continuous => b.transpose() * x,
-    };
-    if let Some(s) = s {
-        rhs += s.transpose();
+) -> Option<(f64, DMatrix<f64>)> {
+    match domain {
+        TimeDomain::Discrete => {
+            let xa = x * a;
+            let atxa = a.transpose() * &xa;
+            let mut bxa = b.transpose() * &xa;
+            if let Some(s) = s {
+                bxa += s.transpose();
+            }
+            let m = r + b.transpose() * x * b;
+            let k = nalgebra::Cholesky::new(sym(&m))?.solve(&bxa);
+            let quad = bxa.transpose() * &k;
+            let res = &atxa - x - &quad + q;
+            Some((res.norm() / scale(q.norm() + x.norm() + atxa.norm() + quad.norm()), k))
+        }
+        TimeDomain::Continuous => {
+            let atx = a.transpose() * x;
+            let mut bx = b.transpose() * x;
+            if let Some(s) = s {
+                bx += s.transpose();
+            }
+            let k = nalgebra::Cholesky::new(r.clone())?.solve(&bx);
+            let quad = bx.transpose() * &k;
+            let res = &atx + atx.transpose() - &quad + q;
+            Some((res.norm() / scale(q.norm() + 2.0 * atx.norm() + quad.norm()), k))
+        }
     }
-    let m = match domain {
-        TimeDomain::Discrete => r + b.transpose() * x * b,
-        TimeDomain::Continuous => r.clone(),
-    };
-    let chol = nalgebra::Cholesky::new(sym(&m)).ok_or(Error::Singular {
-        what: "R + Bᵀ X B (the solution is not positive semidefinite enough)",
-        rcond: 0.0,
-    })?;
-    Ok(chol.solve(&rhs))
 }
 
 /// Byers-style relative condition estimate (see [`RiccatiSolution::condition`]).
