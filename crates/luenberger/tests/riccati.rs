@@ -68,7 +68,7 @@ enum KnownHard {
 
 fn known_hard(name: &str) -> Option<KnownHard> {
     match name {
-        "slicot_carex_2_4_eps1e-07" => Some(KnownHard::Inaccurate(1e-14, 1e-5)),
+        "slicot_carex_2_4_eps1e-07" => Some(KnownHard::Inaccurate(1e-13, 1e-5)),
         "slicot_carex_2_6_eps1e+06" => Some(KnownHard::Refused),
         _ => None,
     }

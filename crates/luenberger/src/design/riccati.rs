@@ -62,18 +62,17 @@ use serde::{Deserialize, Serialize};
 /// closed-loop spectral radius within `1e−15` of the boundary; hitting it is reported.
 pub const SDA_MAX_ITERATIONS: usize = 64;
 
-/// Relative change `‖H_{k+1} − H_k‖₁ / ‖H_{k+1}‖₁` below which the doubling takes one last step
-/// (quadratic convergence: the error after it is about the square of this) and stops.
+/// Relative change `‖H_{k+1} − H_k‖₁ / ‖H_{k+1}‖₁` below which the doubling stops (together with
+/// [`SDA_A_DECAY`]): convergence is quadratic, so the error of `H_{k+1}` is about the square of
+/// the last change, near the working precision; the residual check and the Newton refinement
+/// (see [`REFINE_ABOVE`]) catch a case where the constant is not small.
 pub const SDA_NEAR_CONVERGED: f64 = 1e-8;
-
-/// Relative change below which the doubling stops at once.
-pub const SDA_CONVERGED: f64 = 1e-15;
 
 /// The doubling stops only once `‖A_k‖₁ ≤ SDA_A_DECAY · max(‖A₀‖₁, 1)` as well: `A_k` decays like
 /// `ρ^{2^k}` (`ρ` the closed-loop spectral radius), and a small relative change of `H` alone can
 /// hide a slow mode whose share of `X` is tiny (a closed-loop pole near the boundary in a
-/// direction where `X` is small, CAREX 2.4). The bound is the square root of the working
-/// precision: one more step squares it.
+/// direction where `X` is small, CAREX 2.4). The bound is about the square root of the working
+/// precision, as [`SDA_NEAR_CONVERGED`].
 pub const SDA_A_DECAY: f64 = 1.5e-8;
 
 /// Scaled residual above which Newton refinement steps are taken.
@@ -549,18 +548,80 @@ fn norm1_diff(x: &DMatrix<f64>, y: &DMatrix<f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Solves `W Y = R` in place (`R` becomes `Y`, `W` is overwritten) by Gaussian elimination with
+/// partial pivoting on the augmented matrix, column-oriented (column-major storage). For the
+/// doubling's small square `W` and `2n` right-hand sides this is the LU factorization and both
+/// triangular solves in one pass, without the per-column overhead of a generic solver. Returns
+/// `false` for a zero (or non-finite) pivot.
+fn gauss_solve(w: &mut DMatrix<f64>, r: &mut DMatrix<f64>) -> bool {
+    let n = w.nrows();
+    for k in 0..n {
+        // Pivot: largest |w[i, k]|, i ≥ k.
+        let mut p = k;
+        let mut best = w[(k, k)].abs();
+        for i in (k + 1)..n {
+            let v = w[(i, k)].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return false;
+        }
+        if p != k {
+            w.swap_rows(k, p);
+            r.swap_rows(k, p);
+        }
+        let ws = w.as_mut_slice();
+        let (left, right) = ws.split_at_mut((k + 1) * n);
+        let col_k = &mut left[k * n..];
+        let pivot = col_k[k];
+        for v in &mut col_k[k + 1..] {
+            *v /= pivot;
+        }
+        let col_k = &col_k[..];
+        // Eliminate below the pivot in the remaining columns of W and in every column of R.
+        for col in right.chunks_exact_mut(n).chain(r.as_mut_slice().chunks_exact_mut(n)) {
+            let f = col[k];
+            if f != 0.0 {
+                for (x, l) in col[k + 1..].iter_mut().zip(&col_k[k + 1..]) {
+                    *x -= l * f;
+                }
+            }
+        }
+    }
+    // Back substitution with the upper triangle, column by column of R (one division per pivot,
+    // not per entry: the divisions' latency dominated this loop).
+    let ws = w.as_slice();
+    let inv_diag: Vec<f64> = (0..n).map(|k| 1.0 / ws[k * n + k]).collect();
+    for col in r.as_mut_slice().chunks_exact_mut(n) {
+        for k in (0..n).rev() {
+            let v = col[k] * inv_diag[k];
+            col[k] = v;
+            if v != 0.0 {
+                for (x, u) in col[..k].iter_mut().zip(&ws[k * n..k * n + k]) {
+                    *x -= u * v;
+                }
+            }
+        }
+    }
+    true
+}
+
 /// The doubling iteration on the standard symplectic form; returns `(X, steps)`. Every buffer
-/// is allocated once before the loop (the LU factorization of `W` takes its own copy).
+/// is allocated once before the loop.
 fn sda(mut a: DMatrix<f64>, mut g: DMatrix<f64>, mut h: DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
     let n = a.nrows();
     let mut w = DMatrix::<f64>::zeros(n, n);
-    let mut rhs = DMatrix::<f64>::zeros(n, 2 * n);
+    let mut w_inv = DMatrix::<f64>::zeros(n, n);
+    let mut wa = DMatrix::<f64>::zeros(n, n);
+    let mut wg = DMatrix::<f64>::zeros(n, n);
     let mut a_next = DMatrix::<f64>::zeros(n, n);
     let mut g_next = DMatrix::<f64>::zeros(n, n);
     let mut h_next = DMatrix::<f64>::zeros(n, n);
     let mut a_tr = DMatrix::<f64>::zeros(n, n);
     let mut tmp = DMatrix::<f64>::zeros(n, n);
-    let mut near = false;
     let a_bound = SDA_A_DECAY * norm1(&a).max(1.0);
     for step in 1..=SDA_MAX_ITERATIONS {
         // W = I + G H
@@ -568,14 +629,15 @@ fn sda(mut a: DMatrix<f64>, mut g: DMatrix<f64>, mut h: DMatrix<f64>) -> Result<
         for i in 0..n {
             w[(i, i)] += 1.0;
         }
-        rhs.view_mut((0, 0), (n, n)).copy_from(&a);
-        rhs.view_mut((0, n), (n, n)).copy_from(&g);
-        let lu = w.clone().lu();
-        if !lu.solve_mut(&mut rhs) {
+        // W⁻¹ explicitly (W = I + G H with G, H ⪰ 0 has its eigenvalues in Re ≥ 1, far from
+        // singular), then W⁻¹ A and W⁻¹ G as matrix products: the elimination is scalar code,
+        // the products run in the blocked kernel, and this split halves the scalar work.
+        w_inv.fill_with_identity();
+        if !gauss_solve(&mut w, &mut w_inv) {
             return Err(Error::Singular { what: "I + G H in the doubling", rcond: 0.0 });
         }
-        let wa = rhs.view((0, 0), (n, n));
-        let wg = rhs.view((0, n), (n, n));
+        wa.gemm(1.0, &w_inv, &a, 0.0);
+        wg.gemm(1.0, &w_inv, &g, 0.0);
         // A₊ = A W⁻¹ A
         a_next.gemm(1.0, &a, &wa, 0.0);
         // G₊ = G + A (W⁻¹ G) Aᵀ
@@ -586,7 +648,8 @@ fn sda(mut a: DMatrix<f64>, mut g: DMatrix<f64>, mut h: DMatrix<f64>) -> Result<
         // H₊ = H + Aᵀ H (W⁻¹ A)
         tmp.gemm(1.0, &h, &wa, 0.0);
         h_next.copy_from(&h);
-        h_next.gemm_tr(1.0, &a, &tmp, 1.0);
+        // With the explicit Aᵀ: `gemm_tr` computes dot products entry by entry, `gemm` blocks.
+        h_next.gemm(1.0, &a_tr, &tmp, 1.0);
         symmetrize(&mut g_next);
         symmetrize(&mut h_next);
         let diff = norm1_diff(&h_next, &h);
@@ -599,10 +662,11 @@ fn sda(mut a: DMatrix<f64>, mut g: DMatrix<f64>, mut h: DMatrix<f64>) -> Result<
         std::mem::swap(&mut h, &mut h_next);
         let rel = if size > 0.0 { diff / size } else { diff };
         let a_norm = norm1(&a);
-        if near || a_norm == 0.0 || (rel <= SDA_CONVERGED && a_norm <= a_bound) {
+        // Quadratic convergence: the error of H_k is about the square of the last change, so a
+        // change below SDA_NEAR_CONVERGED ≈ √ε (with A_k decayed as far) ends the iteration.
+        if a_norm == 0.0 || (rel <= SDA_NEAR_CONVERGED && a_norm <= a_bound) {
             return Ok((h, step));
         }
-        near = rel <= SDA_NEAR_CONVERGED && a_norm <= a_bound;
     }
     Err(Error::NoConvergence { algorithm: "structure-preserving doubling", iterations: SDA_MAX_ITERATIONS })
 }
