@@ -10,6 +10,7 @@ mod analysis;
 mod design;
 mod observer;
 mod results;
+mod riccati;
 mod robot;
 
 use numpy::PyArray1;
@@ -209,5 +210,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<results::Linearization>()?;
     m.add_class::<results::JointFriction>()?;
     m.add_class::<results::LockedJoint>()?;
+    m.add_function(wrap_pyfunction!(riccati::riccati, m)?)?;
+    m.add_function(wrap_pyfunction!(riccati::kalman_gains, m)?)?;
+    m.add_class::<riccati::KalmanResult>()?;
     Ok(())
 }

@@ -43,6 +43,7 @@ from . import _core
 from ._core import (
     ControllabilityReport,
     JointFriction,
+    KalmanResult,
     Linearization,
     LockedJoint,
     LuenbergerError,
@@ -80,6 +81,14 @@ __all__ = [
     "controllability",
     "reduced_observer_gain",
     "faster_poles",
+    "dare",
+    "care",
+    "lqr",
+    "dlqr",
+    "lqe",
+    "dlqe",
+    "kalman",
+    "KalmanResult",
 ]
 
 try:
@@ -716,3 +725,204 @@ def linearize_urdf(path, q0, qd0=None, tau0=None, *, joints=None, lock=None, mea
                                 _names(joints, "joints"), _lock(lock), _names(measured, "measured"),
                                 _string(mimic, "mimic", "follow, lock"),
                                 g, _string(damping, "damping", "viscous, rigid_body"))
+
+
+# --- Riccati equations, LQR and steady-state Kalman gains (issue #14) -------------------------
+# python-control's argument order and return tuples, so these drop in for control.dare, care,
+# lqr, dlqr, lqe and dlqe. Sign convention: u = -K x (closed loop A - B K), observer error
+# dynamics A - L C.
+
+
+def _regulator(function: str, A, B, Q, R, N, discrete: bool, identity_r: bool = False):
+    """(A, B, Q, R, N) as arrays; ``A`` may be a :class:`StateSpace`, then the rest shift left
+    (``lqr(sys, Q, R[, N])``, as python-control). ``identity_r``: a missing ``R`` is the identity."""
+    if isinstance(A, StateSpace):
+        sys, Q, R, N = A, B, Q, R
+        if discrete and sys.dt is None:
+            raise LuenbergerError(f"{function}() needs a discrete model, got a continuous StateSpace; use lqr()")
+        if not discrete and sys.dt is not None:
+            raise LuenbergerError(f"{function}() needs a continuous model, got one with dt={sys.dt!r}; use dlqr()")
+        a, b = sys.A, sys.B
+    else:
+        a, b = matrix(A, "A"), matrix(B, "B", vector_as="column")
+    if R is None and identity_r:
+        R = np.eye(b.shape[1])
+    if Q is None or R is None:
+        raise LuenbergerError(f"{function}() needs the weights Q and R")
+    return a, b, matrix(Q, "Q"), matrix(R, "R"), optional_matrix(N, "N", vector_as="column")
+
+
+def dare(A, B, Q, R, S=None):
+    """Stabilizing solution of the discrete algebraic Riccati equation
+    ``A^T X A - X - (A^T X B + S)(R + B^T X B)^-1 (B^T X A + S^T) + Q = 0``.
+
+    Returns ``X, L, G`` as python-control's ``dare``: the solution, the closed-loop eigenvalues
+    ``eig(A - B G)`` (complex array) and the gain ``G = (R + B^T X B)^-1 (B^T X A + S^T)``.
+    ``X`` equals ``scipy.linalg.solve_discrete_are(A, B, Q, R, s=S)``. Solved by a
+    structure-preserving doubling algorithm with Newton refinement (see ``docs/kalman.md``).
+
+    Raises :class:`LuenbergerError` for bad shapes or values, a singular or indefinite ``R``, and
+    an unstabilizable problem (the message names the mode).
+
+    >>> import luenberger
+    >>> X, L, G = luenberger.dare([[1, 0.1], [0, 1]], [0, 1], [[1, 0], [0, 1]], [[1]])
+    >>> [round(float(v), 12) for v in G[0]]
+    [0.589088171379, 0.71188394348]
+    >>> bool(abs(L).max() < 1)
+    True
+    """
+    a, b, q, r, s = _regulator("dare", A, B, Q, R, S, True)
+    x, g, e = _core.riccati(a, b, q, r, s, True)
+    return x, e, g
+
+
+def care(A, B, Q, R=None, S=None):
+    """Stabilizing solution of the continuous algebraic Riccati equation
+    ``A^T X + X A - (X B + S) R^-1 (B^T X + S^T) + Q = 0``.
+
+    Returns ``X, L, G`` as python-control's ``care``: the solution, ``eig(A - B G)`` and
+    ``G = R^-1 (B^T X + S^T)``. ``R`` defaults to the identity, as in python-control.
+
+    >>> import luenberger
+    >>> X, L, G = luenberger.care([[0, 1], [0, 0]], [0, 1], [[1, 0], [0, 1]], [[1]])
+    >>> [[round(float(v), 12) for v in row] for row in X]
+    [[1.732050807569, 1.0], [1.0, 1.732050807569]]
+    """
+    a, b, q, r, s = _regulator("care", A, B, Q, R, S, False, identity_r=True)
+    x, g, e = _core.riccati(a, b, q, r, s, False)
+    return x, e, g
+
+
+def lqr(A, B, Q=None, R=None, N=None):
+    """Continuous linear-quadratic regulator: ``K, S, E = lqr(A, B, Q, R[, N])`` (or
+    ``lqr(sys, Q, R[, N])``), as python-control.
+
+    Minimizes ``integral of x^T Q x + u^T R u + 2 x^T N u`` for ``dx/dt = A x + B u`` with
+    ``u = -K x``: ``K = R^-1 (B^T S + N^T)``, ``S`` the CARE solution, ``E = eig(A - B K)``.
+
+    >>> import luenberger
+    >>> K, S, E = luenberger.lqr([[0, 1], [0, 0]], [0, 1], [[1, 0], [0, 1]], [[1]])
+    >>> [round(float(v), 12) for v in K[0]]
+    [1.0, 1.732050807569]
+    >>> sorted(round(float(z.real), 12) for z in E)
+    [-0.866025403784, -0.866025403784]
+    """
+    a, b, q, r, n = _regulator("lqr", A, B, Q, R, N, False)
+    x, k, e = _core.riccati(a, b, q, r, n, False)
+    return k, x, e
+
+
+def dlqr(A, B, Q=None, R=None, N=None):
+    """Discrete linear-quadratic regulator: ``K, S, E = dlqr(A, B, Q, R[, N])`` (or
+    ``dlqr(sys, Q, R[, N])`` with a discrete :class:`StateSpace`), as python-control.
+
+    Minimizes ``sum of x^T Q x + u^T R u + 2 x^T N u`` for ``x[k+1] = A x + B u`` with
+    ``u = -K x``: ``K = (R + B^T S B)^-1 (B^T S A + N^T)``, ``S`` the DARE solution,
+    ``E = eig(A - B K)``.
+
+    >>> import luenberger
+    >>> K, S, E = luenberger.dlqr([[1, 0.1], [0, 1]], [0, 1], [[1, 0], [0, 1]], [[1]])
+    >>> [round(float(v), 12) for v in K[0]]
+    [0.589088171379, 0.71188394348]
+    """
+    a, b, q, r, n = _regulator("dlqr", A, B, Q, R, N, True)
+    x, k, e = _core.riccati(a, b, q, r, n, True)
+    return k, x, e
+
+
+def _estimator(function: str, args, discrete: bool):
+    """(A, G, C, QN, RN, NN, dt) from ``(A, G, C, QN, RN[, NN])`` or ``(sys, QN, RN[, NN])``
+    (then ``G = sys.B``, as python-control)."""
+    if args and isinstance(args[0], StateSpace):
+        sys = args[0]
+        if len(args) not in (3, 4):
+            raise LuenbergerError(f"{function}(sys, QN, RN[, NN]) takes 3 or 4 arguments, got {len(args)}")
+        if discrete and sys.dt is None and function != "kalman":
+            raise LuenbergerError(f"{function}() needs a discrete model, got a continuous StateSpace; use lqe()")
+        if not discrete and sys.dt is not None:
+            raise LuenbergerError(f"{function}() needs a continuous model, got one with dt={sys.dt!r}; use dlqe()")
+        qn, rn, nn = args[1], args[2], (args[3] if len(args) == 4 else None)
+        a, g, c, dt = sys.A, sys.B, sys.C, sys.dt
+    else:
+        if len(args) not in (5, 6):
+            raise LuenbergerError(f"{function}(A, G, C, QN, RN[, NN]) takes 5 or 6 arguments, got {len(args)}")
+        a, g, c = matrix(args[0], "A"), matrix(args[1], "G", vector_as="column"), matrix(args[2], "C")
+        qn, rn, nn = args[3], args[4], (args[5] if len(args) == 6 else None)
+        dt = None
+    return (a, g, c, matrix(qn, "QN"), matrix(rn, "RN"), optional_matrix(nn, "NN", vector_as="column"), dt)
+
+
+def lqe(*args):
+    """Continuous steady-state Kalman gain: ``L, P, E = lqe(A, G, C, QN, RN[, NN])`` (or
+    ``lqe(sys, QN, RN[, NN])`` with ``G = sys.B``), as python-control.
+
+    For ``dx/dt = A x + B u + G w``, ``y = C x + D u + v`` with noise densities ``E[w w^T] = QN``,
+    ``E[v v^T] = RN``, ``E[w v^T] = NN``: ``L = (P C^T + G NN) RN^-1``, ``P`` the steady-state error
+    covariance, ``E = eig(A - L C)``.
+
+    >>> import luenberger
+    >>> L, P, E = luenberger.lqe([[0, 1], [0, 0]], [[1, 0], [0, 1]], [[1, 0]], [[1, 0], [0, 1]], [[1]])
+    >>> [round(float(v), 12) for v in L[:, 0]]
+    [1.732050807569, 1.0]
+    """
+    a, g, c, qn, rn, nn, _ = _estimator("lqe", args, False)
+    k = _core.kalman_gains(a, g, c, qn, rn, nn, False, None)
+    return k.predictor_gain, k.a_priori, k.poles
+
+
+def dlqe(*args):
+    """Discrete steady-state Kalman **predictor** gain: ``L, P, E = dlqe(A, G, C, QN, RN[, NN])``
+    (or ``dlqe(sys, QN, RN[, NN])`` with ``G = sys.B``), as python-control.
+
+    For ``x[k+1] = A x + B u + G w``, ``y = C x + D u + v`` with per-sample covariances ``QN``,
+    ``RN`` and cross covariance ``NN``: ``L = (A P C^T + G NN)(C P C^T + RN)^-1`` for
+    ``xhat[k+1|k] = A xhat[k|k-1] + B u + L (y - C xhat[k|k-1] - D u)``, ``P`` the a-priori
+    covariance, ``E = eig(A - L C)``. The filter (current-form) gain is in :func:`kalman`.
+
+    With ``A = 0`` the prediction cannot use the measurement: ``L = 0``.
+
+    >>> import luenberger
+    >>> L, P, E = luenberger.dlqe([[0]], [[0.1]], [[1]], [[10]], [[2]])
+    >>> float(L[0, 0]), round(float(P[0, 0]), 15)
+    (0.0, 0.1)
+    """
+    a, g, c, qn, rn, nn, _ = _estimator("dlqe", args, True)
+    k = _core.kalman_gains(a, g, c, qn, rn, nn, True, None)
+    return k.predictor_gain, k.a_priori, k.poles
+
+
+def kalman(*args, dt=_UNSET) -> KalmanResult:
+    """Steady-state Kalman design: ``kalman(A, G, C, QN, RN, dt=...)`` or ``kalman(sys, QN, RN)``
+    (``G = sys.B``, ``dt`` from the model). Returns a :class:`KalmanResult`.
+
+    Discrete (``dt`` given, or a discrete ``sys``): both forms and both covariances, with
+    ``S = C P C^T + RN``:
+
+    * ``predictor_gain`` ``L = A P C^T S^-1``: ``xhat[k+1|k] = A xhat[k|k-1] + B u + L (y - C xhat[k|k-1] - D u)``,
+      error dynamics ``A - L C`` (python-control ``dlqe``'s ``L``; :class:`Observer` ``form="predictor"``);
+    * ``filter_gain`` ``M = P C^T S^-1``: ``xhat[k|k] = xhat[k|k-1] + M (y - C xhat[k|k-1] - D u)``,
+      error dynamics ``(I - M C) A`` (MATLAB ``kalman``'s ``M``; :class:`Observer` ``form="current"``);
+    * ``a_priori`` ``P`` (covariance of ``x[k] - xhat[k|k-1]``) and ``a_posteriori``
+      ``Z = (I - M C) P`` (of ``x[k] - xhat[k|k]``).
+
+    Continuous (no ``dt``): ``predictor_gain`` is ``lqe``'s ``L`` and ``a_priori`` its ``P``; the
+    filter fields are ``None``. No cross covariance: the filter form needs ``NN = 0``.
+
+    >>> import luenberger
+    >>> k = luenberger.kalman([[0]], [[0.1]], [[1]], [[10]], [[2]], dt=0.01)
+    >>> float(k.predictor_gain[0, 0]), round(float(k.filter_gain[0, 0] * 21), 12), k.status
+    (0.0, 1.0, 'converged')
+    >>> round(float(k.a_posteriori[0, 0]), 15) == round(0.1 * 2 / 2.1, 15)
+    True
+    """
+    if args and isinstance(args[0], StateSpace):
+        if len(args) != 3:
+            raise LuenbergerError(f"kalman(sys, QN, RN) takes 3 arguments, got {len(args)}")
+        a, g, c, qn, rn, _, _ = _estimator("kalman", args, True)
+        dt = _model_dt(args[0], dt, "kalman")
+    else:
+        if len(args) != 5:
+            raise LuenbergerError(f"kalman(A, G, C, QN, RN, dt=...) takes 5 arguments, got {len(args)}")
+        a, g, c, qn, rn, _, _ = _estimator("kalman", args, True)
+        dt = _dt(dt)
+    return _core.kalman_gains(a, g, c, qn, rn, None, dt is not None, dt)
