@@ -74,8 +74,8 @@ def main():
     os.unlink(path)
     print(f"numpy {np.__version__}, scipy {scipy.__version__}, OPENBLAS_NUM_THREADS=1")
     print(f"load average before the run: {os.getloadavg()[0]:.2f} (1 min) on {os.cpu_count()} cores")
-    print("wall: best wall-clock time per call; cpu: best CPU time per call (process CPU time,")
-    print("which a loaded machine inflates much less); ratio = scipy / ours")
+    print("wall: best wall-clock time per call; cpu: CPU time per call (ours: mean over the batches,")
+    print("scipy: best batch; a loaded machine inflates it much less); ratio = scipy / ours")
     print(f"{'n':>4} {'m':>3} {'ours wall':>10} {'scipy wall':>11} {'ratio':>7} {'ours cpu':>9} {'scipy cpu':>10} "
           f"{'ratio':>7} {'res ours':>9} {'res scipy':>9} {'rel diff':>8} {'steps':>5}   [us]")
     for case, o in zip(cases, ours):
