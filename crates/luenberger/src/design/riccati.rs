@@ -63,19 +63,25 @@ use serde::{Deserialize, Serialize};
 /// closed-loop spectral radius within `1e−15` of the boundary; hitting it is reported.
 pub const SDA_MAX_ITERATIONS: usize = 64;
 
-/// Relative change `‖H_{k+1} − H_k‖₁ / ‖H_{k+1}‖₁` below which the doubling takes one last step
-/// (quadratic convergence: the error after it is about the square of this) and stops.
+/// Relative change `‖H_{k+1} − H_k‖₁ / ‖H_{k+1}‖₁` below which the doubling stops (together with
+/// [`SDA_A_DECAY`]): convergence is quadratic, so the error of `H_{k+1}` is about the square of
+/// the last change, near the working precision; the residual check and the Newton refinement
+/// (see [`REFINE_ABOVE`]) catch a case where the constant is not small.
 pub const SDA_NEAR_CONVERGED: f64 = 1e-8;
 
-/// Relative change below which the doubling stops at once.
-pub const SDA_CONVERGED: f64 = 1e-15;
+/// The doubling stops only once `‖A_k‖₁ ≤ SDA_A_DECAY · max(‖A₀‖₁, 1)` as well: `A_k` decays like
+/// `ρ^{2^k}` (`ρ` the closed-loop spectral radius), and a small relative change of `H` alone can
+/// hide a slow mode whose share of `X` is tiny (a closed-loop pole near the boundary in a
+/// direction where `X` is small, CAREX 2.4). The bound is about the square root of the working
+/// precision, as [`SDA_NEAR_CONVERGED`].
+pub const SDA_A_DECAY: f64 = 1.5e-8;
 
 /// Scaled residual above which Newton refinement steps are taken.
 pub const REFINE_ABOVE: f64 = 1e-14;
 
 /// Bound on the Newton refinement steps after the doubling (each one solves a Lyapunov/Stein
 /// equation); a step is kept only if it lowers the residual.
-pub const MAX_REFINEMENT_STEPS: usize = 6;
+pub const MAX_REFINEMENT_STEPS: usize = 12;
 
 /// Largest state dimension for which Newton refinement is attempted: the Bartels–Stewart solvers
 /// cost `O(n⁴)`, so above this the doubling's result is returned as is.
@@ -405,23 +411,27 @@ pub(crate) fn solve(
         None => (a.clone(), q_sym.clone()),
     };
 
+    // Scaling X = σ X' balances the two quadratic-term weights: X' solves the same equation in
+    // (Ã, σ G, Q̃ / σ), σ a power of two (exact) near √(‖Q̃‖_F / ‖G‖_F). Badly scaled problems
+    // (CAREX 2.6: ‖G‖ = 1e−6, ‖Q‖ = 1e6) otherwise lose the stabilizing solution in the doubling.
+    let sigma = weight_scaling(&g, &q_t);
+    let (g_s, q_s) = if sigma == 1.0 { (g.clone(), q_t.clone()) } else { (&g * sigma, &q_t / sigma) };
     let doubled = match domain {
-        TimeDomain::Discrete => sda(a_t.clone(), g.clone(), q_t.clone()),
-        TimeDomain::Continuous => cayley(&a_t, &g, &q_t).and_then(|(a0, g0, h0)| sda(a0, g0, h0)),
-    };
+        TimeDomain::Discrete => sda(a_t.clone(), g_s, q_s),
+        TimeDomain::Continuous => cayley(&a_t, &g_s, &q_s).and_then(|(a0, g0, h0)| sda(a0, g0, h0)),
+    }
+    .map(|(x, steps)| if sigma == 1.0 { (x, steps) } else { (x * sigma, steps) });
     let (mut x, iterations) = match doubled {
         Ok(v) if v.0.iter().all(|e| e.is_finite()) => v,
         Ok(_) => return Err(diagnose(&a_t, b, &q_t, domain, problem, "the doubling overflowed".to_string())),
         Err(e) => return Err(diagnose(&a_t, b, &q_t, domain, problem, e.to_string())),
     };
 
-    let residual_of = |x: &DMatrix<f64>| -> Result<f64> {
-        match domain {
-            TimeDomain::Discrete => dare_residual(a, b, &q_sym, &r_sym, s, x),
-            TimeDomain::Continuous => care_residual(a, b, &q_sym, &r_sym, s, x),
-        }
-    };
-    let mut residual = residual_of(&x).unwrap_or(f64::INFINITY);
+    // The scaled residual (the formula of `dare_residual` / `care_residual`) and the gain come
+    // from the same products, so each candidate is scored once and the winner keeps its gain.
+    let score = |x: &DMatrix<f64>| residual_and_gain(a, b, &q_sym, &r_sym, s, x, domain);
+    let mut scored = score(&x);
+    let mut residual = scored.as_ref().map_or(f64::INFINITY, |v| v.0);
     let mut refinement_steps = 0;
     if n <= REFINE_MAX_STATES {
         for _ in 0..MAX_REFINEMENT_STEPS {
@@ -429,18 +439,28 @@ pub(crate) fn solve(
                 break;
             }
             let Ok(candidate) = newton_step(&a_t, &g, &q_t, &x, domain) else { break };
-            let r_new = residual_of(&candidate).unwrap_or(f64::INFINITY);
+            let new = score(&candidate);
+            let r_new = new.as_ref().map_or(f64::INFINITY, |v| v.0);
             let improved = r_new < residual;
             if !improved {
                 break;
             }
             x = candidate;
             residual = r_new;
+            scored = new;
             refinement_steps += 1;
         }
     }
 
-    let gain = gain_of(a, b, &r_sym, s, &x, domain)?;
+    let gain = match scored {
+        Some((_, k)) => k,
+        None => {
+            return Err(Error::Singular {
+                what: "R + Bᵀ X B (the solution is not positive semidefinite enough)",
+                rcond: 0.0,
+            })
+        }
+    };
     let closed = a - b * &gain;
     let closed_loop_eigenvalues = linalg::eigenvalues_only(&closed)?;
     let mut warnings = Vec::new();
@@ -488,6 +508,17 @@ pub(crate) fn solve(
     })
 }
 
+/// The power of two nearest `√(‖Q‖_F / ‖G‖_F)` (1 when either is zero or the ratio is not finite).
+fn weight_scaling(g: &DMatrix<f64>, q: &DMatrix<f64>) -> f64 {
+    let (gn, qn) = (g.norm(), q.norm());
+    let ratio = (qn / gn).sqrt();
+    if gn > 0.0 && qn > 0.0 && ratio.is_finite() && ratio > 0.0 {
+        2f64.powi(ratio.log2().round() as i32)
+    } else {
+        1.0
+    }
+}
+
 fn sym(m: &DMatrix<f64>) -> DMatrix<f64> {
     (m + m.transpose()) * 0.5
 }
@@ -496,53 +527,145 @@ fn norm1(m: &DMatrix<f64>) -> f64 {
     m.column_iter().map(|c| c.iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max)
 }
 
-/// The doubling iteration on the standard symplectic form; returns `(X, steps)`.
+/// In-place `(M + Mᵀ) / 2`.
+fn symmetrize(m: &mut DMatrix<f64>) {
+    let n = m.nrows();
+    for j in 0..n {
+        for i in (j + 1)..n {
+            let v = 0.5 * (m[(i, j)] + m[(j, i)]);
+            m[(i, j)] = v;
+            m[(j, i)] = v;
+        }
+    }
+}
+
+/// `‖X − Y‖₁` without a temporary.
+fn norm1_diff(x: &DMatrix<f64>, y: &DMatrix<f64>) -> f64 {
+    x.column_iter()
+        .zip(y.column_iter())
+        .map(|(cx, cy)| cx.iter().zip(cy.iter()).map(|(u, v)| (u - v).abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// Solves `W Y = R` in place (`R` becomes `Y`, `W` is overwritten) by Gaussian elimination with
+/// partial pivoting on the augmented matrix, column-oriented (column-major storage). For the
+/// doubling's small square `W` and `2n` right-hand sides this is the LU factorization and both
+/// triangular solves in one pass, without the per-column overhead of a generic solver. Returns
+/// `false` for a zero (or non-finite) pivot.
+fn gauss_solve(w: &mut DMatrix<f64>, r: &mut DMatrix<f64>) -> bool {
+    let n = w.nrows();
+    for k in 0..n {
+        // Pivot: largest |w[i, k]|, i ≥ k.
+        let mut p = k;
+        let mut best = w[(k, k)].abs();
+        for i in (k + 1)..n {
+            let v = w[(i, k)].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return false;
+        }
+        if p != k {
+            w.swap_rows(k, p);
+            r.swap_rows(k, p);
+        }
+        let ws = w.as_mut_slice();
+        let (left, right) = ws.split_at_mut((k + 1) * n);
+        let col_k = &mut left[k * n..];
+        let pivot = col_k[k];
+        for v in &mut col_k[k + 1..] {
+            *v /= pivot;
+        }
+        let col_k = &col_k[..];
+        // Eliminate below the pivot in the remaining columns of W and in every column of R.
+        for col in right.chunks_exact_mut(n).chain(r.as_mut_slice().chunks_exact_mut(n)) {
+            let f = col[k];
+            if f != 0.0 {
+                for (x, l) in col[k + 1..].iter_mut().zip(&col_k[k + 1..]) {
+                    *x -= l * f;
+                }
+            }
+        }
+    }
+    // Back substitution with the upper triangle, column by column of R (one division per pivot,
+    // not per entry: the divisions' latency dominated this loop).
+    let ws = w.as_slice();
+    let inv_diag: Vec<f64> = (0..n).map(|k| 1.0 / ws[k * n + k]).collect();
+    for col in r.as_mut_slice().chunks_exact_mut(n) {
+        for k in (0..n).rev() {
+            let v = col[k] * inv_diag[k];
+            col[k] = v;
+            if v != 0.0 {
+                for (x, u) in col[..k].iter_mut().zip(&ws[k * n..k * n + k]) {
+                    *x -= u * v;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// The doubling iteration on the standard symplectic form; returns `(X, steps)`. Every buffer
+/// is allocated once before the loop.
 fn sda(mut a: DMatrix<f64>, mut g: DMatrix<f64>, mut h: DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
     let n = a.nrows();
     let mut w = DMatrix::<f64>::zeros(n, n);
-    let mut rhs = DMatrix::<f64>::zeros(n, 2 * n);
+    let mut w_inv = DMatrix::<f64>::zeros(n, n);
+    let mut wa = DMatrix::<f64>::zeros(n, n);
+    let mut wg = DMatrix::<f64>::zeros(n, n);
     let mut a_next = DMatrix::<f64>::zeros(n, n);
+    let mut g_next = DMatrix::<f64>::zeros(n, n);
+    let mut h_next = DMatrix::<f64>::zeros(n, n);
+    let mut a_tr = DMatrix::<f64>::zeros(n, n);
     let mut tmp = DMatrix::<f64>::zeros(n, n);
-    let mut near = false;
+    let a_bound = SDA_A_DECAY * norm1(&a).max(1.0);
     for step in 1..=SDA_MAX_ITERATIONS {
         // W = I + G H
         w.gemm(1.0, &g, &h, 0.0);
         for i in 0..n {
             w[(i, i)] += 1.0;
         }
-        rhs.view_mut((0, 0), (n, n)).copy_from(&a);
-        rhs.view_mut((0, n), (n, n)).copy_from(&g);
-        let lu = w.clone().lu();
-        if !lu.solve_mut(&mut rhs) {
+        // W⁻¹ explicitly (W = I + G H with G, H ⪰ 0 has its eigenvalues in Re ≥ 1, far from
+        // singular), then W⁻¹ A and W⁻¹ G as matrix products: the elimination is scalar code,
+        // the products run in the blocked kernel, and this split halves the scalar work.
+        w_inv.fill_with_identity();
+        if !gauss_solve(&mut w, &mut w_inv) {
             return Err(Error::Singular { what: "I + G H in the doubling", rcond: 0.0 });
         }
-        let wa = rhs.view((0, 0), (n, n));
-        let wg = rhs.view((0, n), (n, n));
+        wa.gemm(1.0, &w_inv, &a, 0.0);
+        wg.gemm(1.0, &w_inv, &g, 0.0);
         // A₊ = A W⁻¹ A
         a_next.gemm(1.0, &a, &wa, 0.0);
         // G₊ = G + A (W⁻¹ G) Aᵀ
         tmp.gemm(1.0, &a, &wg, 0.0);
-        let mut g_next = g.clone();
-        g_next.gemm(1.0, &tmp, &a.transpose(), 1.0);
+        a_tr.tr_copy_from(&a);
+        g_next.copy_from(&g);
+        g_next.gemm(1.0, &tmp, &a_tr, 1.0);
         // H₊ = H + Aᵀ H (W⁻¹ A)
         tmp.gemm(1.0, &h, &wa, 0.0);
-        let mut h_next = h.clone();
-        h_next.gemm_tr(1.0, &a, &tmp, 1.0);
-        let g_next = sym(&g_next);
-        let h_next = sym(&h_next);
-        let diff = norm1(&(&h_next - &h));
+        h_next.copy_from(&h);
+        // With the explicit Aᵀ: `gemm_tr` computes dot products entry by entry, `gemm` blocks.
+        h_next.gemm(1.0, &a_tr, &tmp, 1.0);
+        symmetrize(&mut g_next);
+        symmetrize(&mut h_next);
+        let diff = norm1_diff(&h_next, &h);
         let size = norm1(&h_next);
         if !size.is_finite() {
             return Err(Error::Overflow { what: "the doubling iteration" });
         }
         std::mem::swap(&mut a, &mut a_next);
-        g = g_next;
-        h = h_next;
+        std::mem::swap(&mut g, &mut g_next);
+        std::mem::swap(&mut h, &mut h_next);
         let rel = if size > 0.0 { diff / size } else { diff };
-        if rel <= SDA_CONVERGED || near || norm1(&a) == 0.0 {
+        let a_norm = norm1(&a);
+        // Quadratic convergence: the error of H_k is about the square of the last change, so a
+        // change below SDA_NEAR_CONVERGED ≈ √ε (with A_k decayed as far) ends the iteration.
+        if a_norm == 0.0 || (rel <= SDA_NEAR_CONVERGED && a_norm <= a_bound) {
             return Ok((h, step));
         }
-        near = rel <= SDA_NEAR_CONVERGED;
     }
     Err(Error::NoConvergence { algorithm: "structure-preserving doubling", iterations: SDA_MAX_ITERATIONS })
 }
@@ -671,30 +794,44 @@ fn balanced_solve(
     Ok(DMatrix::from_fn(n, n, |i, j| y[(i, j)] * d[i] * d[j]))
 }
 
-fn gain_of(
+/// The scaled residual (the formulas of [`dare_residual`] and [`care_residual`]) and the gain
+/// `K` of a candidate `X`, from shared products and one Cholesky factorization of `R + Bᵀ X B`
+/// (DARE) or `R` (CARE); `None` when that matrix is not positive definite.
+fn residual_and_gain(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
     r: &DMatrix<f64>,
     s: Option<&DMatrix<f64>>,
     x: &DMatrix<f64>,
     domain: TimeDomain,
-) -> Result<DMatrix<f64>> {
-    let mut rhs = match domain {
-        TimeDomain::Discrete => b.transpose() * x * a,
-        TimeDomain::Continuous => b.transpose() * x,
-    };
-    if let Some(s) = s {
-        rhs += s.transpose();
+) -> Option<(f64, DMatrix<f64>)> {
+    match domain {
+        TimeDomain::Discrete => {
+            let xa = x * a;
+            let atxa = a.transpose() * &xa;
+            let mut bxa = b.transpose() * &xa;
+            if let Some(s) = s {
+                bxa += s.transpose();
+            }
+            let m = r + b.transpose() * x * b;
+            let k = nalgebra::Cholesky::new(sym(&m))?.solve(&bxa);
+            let quad = bxa.transpose() * &k;
+            let res = &atxa - x - &quad + q;
+            Some((res.norm() / scale(q.norm() + x.norm() + atxa.norm() + quad.norm()), k))
+        }
+        TimeDomain::Continuous => {
+            let atx = a.transpose() * x;
+            let mut bx = b.transpose() * x;
+            if let Some(s) = s {
+                bx += s.transpose();
+            }
+            let k = nalgebra::Cholesky::new(r.clone())?.solve(&bx);
+            let quad = bx.transpose() * &k;
+            let res = &atx + atx.transpose() - &quad + q;
+            Some((res.norm() / scale(q.norm() + 2.0 * atx.norm() + quad.norm()), k))
+        }
     }
-    let m = match domain {
-        TimeDomain::Discrete => r + b.transpose() * x * b,
-        TimeDomain::Continuous => r.clone(),
-    };
-    let chol = nalgebra::Cholesky::new(sym(&m)).ok_or(Error::Singular {
-        what: "R + Bᵀ X B (the solution is not positive semidefinite enough)",
-        rcond: 0.0,
-    })?;
-    Ok(chol.solve(&rhs))
 }
 
 /// Byers-style relative condition estimate (see [`RiccatiSolution::condition`]).
