@@ -1,7 +1,8 @@
-//! Plots of a simulation with plotters, each written as SVG and PNG. Text is laid out and (in
+//! Plots of a simulation and of a tuning sweep with plotters, each written as SVG and PNG. Text is laid out and (in
 //! PNGs) rasterized in pure Rust with an embedded DejaVu Sans (no system font library). Files are
 //! written atomically: drawn to a temporary file in the same directory, then renamed.
 
+use luenberger::design::{TunePoint, TuneReport};
 use luenberger::{Complex, SimulationReport, SweepReport};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -300,5 +301,90 @@ where
     if let (Some(&x), Some(&y)) = (xs.get(s.worst), ys.get(s.worst)) {
         chart.draw_series(std::iter::once(Circle::new((x, y), 9, RED.stroke_width(2))))?;
     }
+    Ok(())
+}
+
+/// `tune.svg/png`: the speed/noise trade-off of a tuning sweep. Each pole-placed point is one
+/// speed factor `N` (steps to converge by the tolerance on x, velocity RMS due to noise on y,
+/// both on log axes, labelled `N = …`); the Kalman gain's point is a red star and the
+/// recommended factor is ringed. Points that do not converge within the step limit, or have no
+/// velocity states, are left out (the table lists them).
+///
+/// # Errors
+/// Drawing or file errors.
+pub fn tune(dir: &Path, r: &TuneReport) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    render!(dir, "tune", (800, 550), draw_tune(r))
+}
+
+/// `(steps, velocity RMS)` of a tuning point, when both exist and can go on log axes.
+fn tune_xy(p: &TunePoint) -> Option<(f64, f64)> {
+    let x = p.steps_to_converge? as f64;
+    let y = p.velocity_rms?;
+    (y.is_finite() && y > 0.0).then_some((x.max(1.0), y))
+}
+
+fn draw_tune<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, r: &TuneReport) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let placed: Vec<(f64, (f64, f64))> =
+        r.points.iter().filter_map(|p| Some((p.factor?, tune_xy(p)?))).collect();
+    let kalman = tune_xy(&r.kalman);
+    let all: Vec<(f64, f64)> = placed.iter().map(|(_, xy)| *xy).chain(kalman).collect();
+    if all.is_empty() {
+        return Err("no point of the sweep converges with a velocity RMS to draw".into());
+    }
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, 0.0_f64, f64::INFINITY, 0.0_f64);
+    for &(x, y) in &all {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    let mut chart = ChartBuilder::on(root)
+        .caption("observer speed against noise (luenberger tune)", (FONT, 20))
+        .margin(14)
+        .x_label_area_size(42)
+        .y_label_area_size(80)
+        .build_cartesian_2d((x0 / 1.5..x1 * 1.5).log_scale(), (y0 / 1.5..y1 * 1.5).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc("steps to converge (log)")
+        .y_desc("velocity RMS from noise (log)")
+        .x_labels(6)
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| format!("{y:.2}"))
+        .label_style((FONT, 13))
+        .draw()?;
+    chart
+        .draw_series(LineSeries::new(placed.iter().map(|(_, xy)| *xy), BLUE.stroke_width(1)))?
+        .label("pole-placed, observer poles = controller poles at N× speed")
+        .legend(|(x, y)| Circle::new((x + 8, y), 4, BLUE.filled()));
+    chart.draw_series(placed.iter().map(|&(_, xy)| Circle::new(xy, 4, BLUE.filled())))?;
+    chart.draw_series(placed.iter().map(|&(n, xy)| {
+        EmptyElement::at(xy) + Text::new(format!("N = {n}"), (7, -14), (FONT, 12).into_font())
+    }))?;
+    if let Some(n) = r.recommended {
+        if let Some(&(_, xy)) = placed.iter().find(|(f, _)| *f == n) {
+            chart
+                .draw_series(std::iter::once(Circle::new(xy, 9, GREEN.stroke_width(2))))?
+                .label(format!("recommended: N = {n}"))
+                .legend(|(x, y)| Circle::new((x + 8, y), 6, GREEN.stroke_width(2)));
+        }
+    }
+    if let Some(xy) = kalman {
+        chart
+            .draw_series(std::iter::once(Cross::new(xy, 8, RED.stroke_width(3))))?
+            .label("Kalman gain")
+            .legend(|(x, y)| Cross::new((x + 8, y), 5, RED.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 12))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
     Ok(())
 }

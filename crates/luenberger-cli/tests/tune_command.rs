@@ -95,3 +95,29 @@ fn bad_sections_are_file_errors() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("positive definite"), "{err}");
 }
+
+#[test]
+fn tune_plot_draws_the_tradeoff_with_the_kalman_point() {
+    let dir = std::env::temp_dir().join(format!("luenberger-tune-plot-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.display().to_string();
+    let (code, out, err) = run(&["tune", "examples/two_dof_kalman.toml", "--plot", &d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("tune.svg") && out.contains("tune.png"), "{out}");
+    let svg = std::fs::read_to_string(dir.join("tune.svg")).unwrap();
+    assert!(svg.contains("Kalman gain") && svg.contains("N = 3") && svg.contains("recommended"), "{svg}");
+    let png = std::fs::read(dir.join("tune.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG") && png.len() > 10_000, "{} bytes", png.len());
+    // No temporary file is left behind.
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+    // With --json the stdout stays one JSON document; the files are named on stderr.
+    let (code, out, err) = run(&["tune", "examples/two_dof_kalman.toml", "--json", "--plot", &d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(serde_json::from_str::<serde_json::Value>(&out).is_ok());
+    assert!(err.contains("tune.svg"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -135,7 +135,7 @@ impl KalmanResult {
     /// The warnings behind a `"marginal"` status.
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.riccati().warnings.clone()
+        self.riccati().warnings.iter().map(|w| w.to_string()).collect()
     }
     fn __repr__(&self) -> String {
         let r = self.riccati();

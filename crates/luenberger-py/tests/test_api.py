@@ -171,10 +171,11 @@ def test_status_reports_the_iteration_limit():
 def test_analysis_confidence_follows_the_typed_status():
     clear = luenberger.observability([[0.0, 1], [0, 0]], [[1.0, 0]])
     assert clear.observable and clear.confidence == "clear" and clear.warnings == []
-    # Kalman matrix overflow on a huge diagonal: the rank tests disagree, and the report says so.
+    # Kalman matrix overflow on a huge diagonal: the staircase (scale-free) says observable, PBH
+    # compares C with a 1e200-sized A and disagrees; the report says so and why.
     huge = luenberger.observability(np.diag([1e200, 2e200, 3e200]), np.ones((1, 3)))
-    assert huge.confidence == "ambiguous"
-    assert any("disagree" in w for w in huge.warnings)
+    assert huge.observable and huge.confidence == "ambiguous"
+    assert any("PBH" in w and "units of the output" in w for w in huge.warnings)
 
 
 def test_status_and_warnings_of_an_unstable_continuous_feedback():

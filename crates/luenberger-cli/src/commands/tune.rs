@@ -367,6 +367,9 @@ pub struct TuneArgs {
     /// Print the sweep as CSV (one row per N, then the Kalman row).
     #[arg(long)]
     pub csv: bool,
+    /// Write the speed/noise trade-off plot (`tune.svg`, `tune.png`) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
 }
 
 /// `luenberger tune FILE`.
@@ -383,8 +386,20 @@ pub fn run(args: &TuneArgs) -> Result<(), CliError> {
     } else {
         print_table(&rep);
     }
-    // Plot hook: once plotters is in the tree, draw `rep.points` (steps_to_converge on x,
-    // velocity_rms on y) with `rep.kalman` marked, behind a `--plot FILE.svg` flag here.
+    if let Some(dir) = &args.plot {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::Internal(format!("cannot create {}: {e}", dir.display())))?;
+        let written =
+            crate::plot::tune(dir, &rep).map_err(|e| CliError::Internal(format!("plotting failed: {e}")))?;
+        for path in written {
+            // stdout stays one document with --json / --csv.
+            if args.json || args.csv {
+                eprintln!("plot: {}", path.display());
+            } else {
+                println!("plot: {}", path.display());
+            }
+        }
+    }
     Ok(())
 }
 
