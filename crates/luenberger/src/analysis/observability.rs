@@ -211,10 +211,13 @@ pub const MAX_KALMAN_ENTRIES: usize = 1 << 24;
 /// singular, the verdict then depends on the scaling of the states.
 pub const KALMAN_CONDITION_WARNING: f64 = 1e12;
 
-/// Largest number of states [`observability`] and [`controllability`] accept. The PBH test costs
-/// one `(n + p) × n` complex SVD per eigenvalue, `O(n⁴)` in all: about a second at 100 states and
-/// hours at 2000 on one core. Larger models get [`Error::TooLarge`] instead of a run without end.
-pub const MAX_ANALYSIS_STATES: usize = 256;
+/// Largest number of states [`observability`] and [`controllability`] accept. Every part of the
+/// analysis costs `O(n³)` time and `O(n²)` memory (issue 16: one Hessenberg reduction serves the
+/// PBH test of every mode; the staircase and the Kalman rank compress block by block): about a
+/// second at 500 states and several at 1000 on one core, so 2048 states take of the order of a
+/// minute and some 100 MB per worker thread. Larger models get [`Error::TooLarge`] instead of a
+/// run of many minutes.
+pub const MAX_ANALYSIS_STATES: usize = 2048;
 
 /// Numerical rank of `m` with tolerance `tol` (default `max(rows, cols)·eps·σ_max`).
 ///
@@ -546,7 +549,15 @@ pub struct ModeReport {
 /// For controllability of `(A, B)` pass `(Aᵀ, Bᵀ)`. `stability_margin` decides each mode's
 /// `stable` flag (include any rounding allowance in it).
 ///
-/// One report per eigenvalue (complex pairs both listed), in the order of the real Schur form.
+/// One report per eigenvalue (complex pairs both listed), in the order of the quasi-triangular
+/// form the Francis iteration reaches.
+///
+/// Cost: one Hessenberg reduction `H = Qᵀ A Q` shared by all modes, then per distinct eigenvalue a
+/// Givens QR of `[H − λI; C Q]` (`O((p + 1) n²)`) and inverse iteration on its triangular factor
+/// for the smallest singular value: `O(n³)` time and `O(n²)` memory in all (issue 16). The value is
+/// that of a dense SVD of `[λI − A; C]` to about `1e-12` relative (inverse iteration stops at a
+/// relative change of `1e-13`); a value at the rounding level (`~eps·‖[A; C]‖_F`) is reported as
+/// that level.
 ///
 /// # Errors
 /// Shape/finiteness errors as [`obsv`]; [`Error::NoConvergence`] if the eigenvalue iteration hits
@@ -560,11 +571,13 @@ pub fn pbh_modes(
 ) -> Result<Vec<ModeReport>> {
     check_pair(a, "C", c, false)?;
     let scale = linalg::frobenius(a.iter().chain(c.iter()));
-    let eigenvalues = linalg::eigenvalues(a)?;
+    let form = linalg::pbh::PbhForm::new(a, c)?;
+    let eigenvalues = form.eigenvalues()?;
+    let sigmas = form.sigma_mins(&eigenvalues);
     eigenvalues
         .into_iter()
-        .map(|lambda| {
-            let sigma_min = linalg::pbh_sigma_min(a, c, lambda)?;
+        .zip(sigmas)
+        .map(|(lambda, sigma_min)| {
             let tol = tolerance.unwrap_or_else(|| DEFAULT_RELATIVE_TOLERANCE * (scale + lambda.norm()));
             Ok(ModeReport {
                 eigenvalue: lambda,
@@ -781,11 +794,8 @@ fn analyze_pair(
         Some(_) => (1.0, 1.0),
         None => (unit_scale(a), unit_scale(c)),
     };
-    let stair = staircase_controllability(
-        &(a.transpose() * alpha),
-        &(c.transpose() * gamma),
-        opts.staircase_tolerance,
-    )?;
+    let stair =
+        staircase(&(a.transpose() * alpha), &(c.transpose() * gamma), opts.staircase_tolerance, false)?;
     let order = stair.order;
     let hidden_modes = if order < n {
         let a22 = stair.a.view((order, order), (n - order, n - order)).into_owned();
@@ -912,12 +922,23 @@ pub struct Staircase {
 /// # Ok::<(), luenberger::Error>(())
 /// ```
 pub fn staircase_controllability(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: Option<f64>) -> Result<Staircase> {
+    staircase(a, b, tol, true)
+}
+
+/// [`staircase_controllability`], accumulating `Z` only when `want_z` (otherwise `z` is empty):
+/// the analysis needs the order and the hidden block, not the transformation.
+///
+/// Each step compresses the block that feeds the remaining states (`r` rows, at most `m` or the
+/// previous block size columns) by a Householder QR followed by an SVD of its small triangular
+/// factor, and applies the reflectors to `A`, `B` (and `Z`) directly: `O(n² · block)` per step,
+/// `O(n³)` in all (issue 16), with the same rank decisions as an SVD of the block itself.
+fn staircase(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: Option<f64>, want_z: bool) -> Result<Staircase> {
     let n = check_pair(a, "B", b, true)?;
     let fro = |m: &DMatrix<f64>| linalg::frobenius(m.iter());
     let tolerance = tol.unwrap_or_else(|| DEFAULT_RELATIVE_TOLERANCE * fro(a).max(fro(b)).max(1.0));
     let mut at = a.clone();
     let mut bt = b.clone();
-    let mut z = DMatrix::<f64>::identity(n, n);
+    let mut z = if want_z { DMatrix::<f64>::identity(n, n) } else { DMatrix::<f64>::zeros(0, 0) };
     let mut k = 0usize; // states already in the controllable part
     let mut prev = 0usize; // start column of the block that feeds the remaining states
     let mut block_sizes = Vec::new();
@@ -934,19 +955,25 @@ pub fn staircase_controllability(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: Option
             let last = block_sizes.last().copied().unwrap_or(0);
             at.view((k, prev), (rows, last)).into_owned()
         };
-        let (u, rank) = row_compression(&feed, tolerance)?;
+        let compression = row_compression(feed, tolerance)?;
+        let rank = compression.rank;
         if rank == 0 {
+            // Nothing above the tolerance reaches the remaining states: the block is zero.
+            if first {
+                bt.rows_mut(k, rows).fill(0.0);
+            } else {
+                let last = block_sizes.last().copied().unwrap_or(0);
+                at.view_mut((k, prev), (rows, last)).fill(0.0);
+            }
             break;
         }
-        // Apply U to the remaining rows/columns: A ← diag(I, Uᵀ) A diag(I, U), likewise B and Z.
-        let a_rows = u.tr_mul(&at.rows(k, rows));
-        at.rows_mut(k, rows).copy_from(&a_rows);
-        let a_cols = at.columns(k, rows) * &u;
-        at.columns_mut(k, rows).copy_from(&a_cols);
-        let b_rows = u.tr_mul(&bt.rows(k, rows));
-        bt.rows_mut(k, rows).copy_from(&b_rows);
-        let z_cols = z.columns(k, rows) * &u;
-        z.columns_mut(k, rows).copy_from(&z_cols);
+        // A ← diag(I, Uᵀ) A diag(I, U), likewise B and Z.
+        compression.apply_left(&mut at, k);
+        compression.apply_right(&mut at, k);
+        compression.apply_left(&mut bt, k);
+        if want_z {
+            compression.apply_right(&mut z, k);
+        }
         // Exact zeros below the rank where the transformation annihilated the feed block.
         if first {
             bt.view_mut((k + rank, 0), (rows - rank, bt.ncols())).fill(0.0);
@@ -974,24 +1001,162 @@ pub fn staircase_observability(a: &DMatrix<f64>, c: &DMatrix<f64>, tol: Option<f
     Ok(Staircase { a: dual.a.transpose(), io: dual.io.transpose(), ..dual })
 }
 
-/// Orthogonal `U` with `Uᵀ M = [R; 0]`, `R` having `rank` rows, from the SVD of `M` (padded with zero
-/// columns so that `U` is square).
-fn row_compression(m: &DMatrix<f64>, tol: f64) -> Result<(DMatrix<f64>, usize)> {
-    let rows = m.nrows();
-    let padded = if m.ncols() < rows {
-        let mut p = DMatrix::<f64>::zeros(rows, rows);
-        p.columns_mut(0, m.ncols()).copy_from(m);
-        p
-    } else {
-        m.clone()
-    };
-    let bound = linalg::schur_iteration_bound(rows.max(padded.ncols()));
-    let svd = linalg::svd("SVD (staircase rank decision)", padded, true, false)?;
-    let rank = svd.singular_values.iter().filter(|&&s| s > tol).count();
-    let u = svd
-        .u
-        .ok_or(Error::NoConvergence { algorithm: "SVD (staircase rank decision)", iterations: bound })?;
-    Ok((u, rank))
+/// An orthogonal `U = H₀ H₁ … H_{t−1} · diag(U_r, I)` with `Uᵀ M = [R; 0]`, `R` having `rank` rows:
+/// Householder reflectors `H_j = I − τ_j v_j v_jᵀ` of a QR of `M`, then the left singular vectors
+/// `U_r` of its `t × cols` triangular factor (`t = min(rows, cols)`). The rank counts the singular
+/// values above `tol`: those of `M` itself.
+struct RowCompression {
+    /// `(v_j, τ_j)`, `v_j` over rows `j..`, `v_j[0] = 1`.
+    reflectors: Vec<(Vec<f64>, f64)>,
+    /// `U_r`, `t × t`.
+    u_small: DMatrix<f64>,
+    rank: usize,
+}
+
+fn row_compression(mut m: DMatrix<f64>, tol: f64) -> Result<RowCompression> {
+    let (rows, cols) = m.shape();
+    let t = rows.min(cols);
+    let mut reflectors = Vec::with_capacity(t);
+    for j in 0..t {
+        let x = m.view((j, j), (rows - j, 1));
+        let alpha = x[0];
+        let tail = linalg::frobenius(x.iter().skip(1));
+        let (v, tau, beta) = if tail == 0.0 {
+            (vec![1.0; 1], 0.0, alpha)
+        } else {
+            let norm = alpha.hypot(tail);
+            let beta = -norm.copysign(alpha);
+            let denom = alpha - beta;
+            let mut v: Vec<f64> = x.iter().map(|&e| e / denom).collect();
+            v[0] = 1.0;
+            ((v), (beta - alpha) / beta, beta)
+        };
+        // Columns j.. of M ← H_j M.
+        if tau != 0.0 {
+            for col in j + 1..cols {
+                let mut c = m.view_mut((j, col), (rows - j, 1));
+                let w = tau * v.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>();
+                c.iter_mut().zip(&v).for_each(|(e, vi)| *e -= w * vi);
+            }
+        }
+        m[(j, j)] = beta;
+        m.view_mut((j + 1, j), (rows - j - 1, 1)).fill(0.0);
+        reflectors.push((v, tau));
+    }
+    let r = m.view((0, 0), (t, cols)).into_owned();
+    let (sv, u_sorted) = jacobi_left_singular(&r)?;
+    let rank = sv.iter().filter(|&&s| s > tol).count();
+    Ok(RowCompression { reflectors, u_small: u_sorted, rank })
+}
+
+/// Sweeps bound of [`jacobi_left_singular`]; one-sided Jacobi converges quadratically, a few
+/// sweeps suffice.
+const MAX_JACOBI_SWEEPS: usize = 60;
+
+/// Singular values (descending) and left singular vectors of a small `t × cols` matrix `R`
+/// (`t ≤ cols`) by one-sided Jacobi on the columns of `Rᵀ`: `Rᵀ J` has orthogonal columns whose
+/// norms are the singular values, so `U = J`. Used instead of nalgebra's SVD for the staircase
+/// blocks: nalgebra 0.35 returns a wrong singular value and `U` for a 2 × 2 upper-triangular
+/// block with a diagonal entry at the rounding level (e.g. `[[−0.92, 0.61], [0, −5e−16]]` gives
+/// `σ₁ = 1.133` instead of `1.104`), which is exactly what a rank-deficient staircase step
+/// produces. Jacobi is accurate to working precision for every singular value.
+fn jacobi_left_singular(r: &DMatrix<f64>) -> Result<(Vec<f64>, DMatrix<f64>)> {
+    let t = r.nrows();
+    let mut w = r.transpose();
+    let mut j = DMatrix::<f64>::identity(t, t);
+    let mut converged = t < 2;
+    for _ in 0..MAX_JACOBI_SWEEPS {
+        if converged {
+            break;
+        }
+        let mut rotated = false;
+        for p in 0..t {
+            for q in p + 1..t {
+                let a = w.column(p).norm_squared();
+                let b = w.column(q).norm_squared();
+                let c = w.column(p).dot(&w.column(q));
+                if c == 0.0 || c.abs() <= f64::EPSILON * (a * b).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (b - a) / (2.0 * c);
+                let tan = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let cs = 1.0 / (1.0 + tan * tan).sqrt();
+                let sn = cs * tan;
+                for m in [&mut w, &mut j] {
+                    for i in 0..m.nrows() {
+                        let (x, y) = (m[(i, p)], m[(i, q)]);
+                        m[(i, p)] = cs * x - sn * y;
+                        m[(i, q)] = sn * x + cs * y;
+                    }
+                }
+            }
+        }
+        converged = !rotated;
+    }
+    if !converged {
+        return Err(Error::NoConvergence {
+            algorithm: "Jacobi SVD (staircase rank decision)",
+            iterations: MAX_JACOBI_SWEEPS,
+        });
+    }
+    let norms: Vec<f64> = (0..t).map(|k| linalg::frobenius(w.column(k).iter())).collect();
+    let mut order: Vec<usize> = (0..t).collect();
+    order.sort_by(|&x, &y| norms[y].total_cmp(&norms[x]));
+    let mut u = DMatrix::<f64>::zeros(t, t);
+    for (dst, &src) in order.iter().enumerate() {
+        u.column_mut(dst).copy_from(&j.column(src));
+    }
+    Ok((order.iter().map(|&k| norms[k]).collect(), u))
+}
+
+impl RowCompression {
+    /// `M[k.., :] ← Uᵀ M[k.., :]`.
+    fn apply_left(&self, m: &mut DMatrix<f64>, k: usize) {
+        let rows = m.nrows() - k;
+        for (j, (v, tau)) in self.reflectors.iter().enumerate() {
+            if *tau == 0.0 {
+                continue;
+            }
+            for col in 0..m.ncols() {
+                let mut c = m.view_mut((k + j, col), (rows - j, 1));
+                let w = tau * v.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>();
+                c.iter_mut().zip(v).for_each(|(e, vi)| *e -= w * vi);
+            }
+        }
+        let t = self.u_small.nrows();
+        if t > 0 {
+            let top = self.u_small.tr_mul(&m.rows(k, t));
+            m.rows_mut(k, t).copy_from(&top);
+        }
+    }
+
+    /// `M[:, k..] ← M[:, k..] U`.
+    fn apply_right(&self, m: &mut DMatrix<f64>, k: usize) {
+        let nrows = m.nrows();
+        let mut w = vec![0.0; nrows];
+        for (j, (v, tau)) in self.reflectors.iter().enumerate() {
+            if *tau == 0.0 {
+                continue;
+            }
+            // w = M[:, k+j..] v; M[:, k+j..] −= τ w vᵀ.
+            w.fill(0.0);
+            for (i, vi) in v.iter().enumerate() {
+                let col = m.column(k + j + i);
+                w.iter_mut().zip(col.iter()).for_each(|(wr, e)| *wr += vi * e);
+            }
+            for (i, vi) in v.iter().enumerate() {
+                let f = tau * vi;
+                let mut col = m.column_mut(k + j + i);
+                col.iter_mut().zip(&w).for_each(|(e, wr)| *e -= f * wr);
+            }
+        }
+        let t = self.u_small.nrows();
+        if t > 0 {
+            let left = m.columns(k, t) * &self.u_small;
+            m.columns_mut(k, t).copy_from(&left);
+        }
+    }
 }
 
 /// Cheap controllability check for design code: `true` iff the staircase decomposition of
@@ -1001,7 +1166,7 @@ fn row_compression(m: &DMatrix<f64>, tol: f64) -> Result<(DMatrix<f64>, usize)> 
 /// # Errors
 /// As [`staircase_controllability`].
 pub fn is_controllable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<bool> {
-    Ok(staircase_controllability(a, b, None)?.order == a.nrows())
+    Ok(staircase(a, b, None, false)?.order == a.nrows())
 }
 
 /// Cheap observability check, the dual of [`is_controllable`].
@@ -1009,7 +1174,8 @@ pub fn is_controllable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<bool> {
 /// # Errors
 /// As [`staircase_observability`].
 pub fn is_observable(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<bool> {
-    Ok(staircase_observability(a, c, None)?.order == a.nrows())
+    check_pair(a, "C", c, false)?;
+    Ok(staircase(&a.transpose(), &c.transpose(), None, false)?.order == a.nrows())
 }
 
 /// Eigenvalues of the uncontrollable part of `(A, B)` (empty when controllable), from the
@@ -1018,7 +1184,7 @@ pub fn is_observable(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<bool> {
 /// # Errors
 /// As [`staircase_controllability`]; [`Error::NoConvergence`] from the eigenvalue iteration.
 pub fn uncontrollable_modes(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
-    let s = staircase_controllability(a, b, None)?;
+    let s = staircase(a, b, None, false)?;
     let n = a.nrows();
     if s.order == n {
         return Ok(Vec::new());
@@ -1031,5 +1197,26 @@ mod constant_tests {
     #[test]
     fn the_default_relative_tolerance_is_the_square_root_of_eps() {
         assert_eq!(super::DEFAULT_RELATIVE_TOLERANCE, f64::EPSILON.sqrt());
+    }
+}
+
+#[cfg(test)]
+mod staircase_tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn the_staircase_is_an_orthogonal_similarity_with_zero_blocks() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for &(n, m) in &[(5usize, 2usize), (6, 1), (4, 4), (3, 5), (9, 3)] {
+            let a = DMatrix::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0));
+            let b = DMatrix::from_fn(n, m, |_, _| rng.gen_range(-1.0..1.0));
+            let s = staircase_controllability(&a, &b, None).unwrap();
+            let tz = s.z.transpose();
+            assert!((&tz * &s.z - DMatrix::identity(n, n)).amax() < 1e-13, "n {n} m {m}");
+            assert!((&tz * &a * &s.z - &s.a).amax() < 1e-13, "n {n} m {m}: {}", &tz * &a * &s.z - &s.a);
+            assert!((&tz * &b - &s.io).amax() < 1e-13, "n {n} m {m}");
+            assert_eq!(s.order, n);
+        }
     }
 }

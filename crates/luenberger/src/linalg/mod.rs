@@ -18,6 +18,7 @@
 pub(crate) mod assignment;
 pub(crate) mod eigenvectors;
 pub(crate) mod lu;
+pub(crate) mod pbh;
 pub(crate) mod swap;
 
 use crate::error::{Error, Result};
