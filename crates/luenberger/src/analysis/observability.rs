@@ -410,25 +410,35 @@ fn kalman_singular_values(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<(Vec<f64
     // A uniform power-of-two scale of C scales every singular value exactly by the same factor.
     let c_scale = linalg::decomposition_scale(c_abs);
     let c0 = c * c_scale;
+    let p = c.nrows();
+    // The stack of blocks lives in one buffer of 2n + p rows: compressed by QR to its triangular
+    // factor whenever the next block would not fit.
+    let capacity = 2 * n + p;
     let attempt = |sigma: f64| -> Option<DMatrix<f64>> {
         let a_hat = if sigma == 1.0 { a.clone() } else { a / sigma };
-        let mut acc = DMatrix::<f64>::zeros(0, n);
+        let mut acc = DMatrix::<f64>::zeros(capacity, n);
+        let mut rows = 0usize;
         let mut block = c0.clone();
+        let mut next = DMatrix::<f64>::zeros(p, n);
         for k in 0..n {
             if block.iter().any(|x| x.is_nan() || x.abs() > limit) {
                 return None;
             }
-            let rows = acc.nrows();
-            acc = acc.insert_rows(rows, block.nrows(), 0.0);
-            acc.rows_mut(rows, block.nrows()).copy_from(&block);
-            if acc.nrows() > 2 * n {
-                acc = acc.qr().r();
+            if rows + p > capacity {
+                let r = acc.rows(0, rows).into_owned().qr().r();
+                rows = r.nrows();
+                acc.rows_mut(0, rows).copy_from(&r);
             }
+            acc.rows_mut(rows, p).copy_from(&block);
+            rows += p;
             if k + 1 < n {
-                block = &block * &a_hat;
+                block.mul_to(&a_hat, &mut next);
+                std::mem::swap(&mut block, &mut next);
             }
         }
-        Some(acc)
+        // Only the triangular factor's singular values are needed: a QR first halves the SVD.
+        let acc = acc.rows(0, rows).into_owned();
+        Some(if rows > n { acc.qr().r() } else { acc })
     };
     let (acc, sigma) = match attempt(1.0) {
         Some(acc) => (acc, 1.0),
@@ -555,8 +565,8 @@ pub struct ModeReport {
 /// Cost: one Hessenberg reduction `H = Qᵀ A Q` shared by all modes, then per distinct eigenvalue a
 /// Givens QR of `[H − λI; C Q]` (`O((p + 1) n²)`) and inverse iteration on its triangular factor
 /// for the smallest singular value: `O(n³)` time and `O(n²)` memory in all (issue 16). The value is
-/// that of a dense SVD of `[λI − A; C]` to about `1e-12` relative (inverse iteration stops at a
-/// relative change of `1e-13`); a value at the rounding level (`~eps·‖[A; C]‖_F`) is reported as
+/// that of a dense SVD of `[λI − A; C]` to about `1e-8` relative (inverse iteration stops at a
+/// relative change of `1e-8`, see `INVERSE_ITERATION_TOLERANCE`); a value at the rounding level (`~eps·‖[A; C]‖_F`) is reported as
 /// that level.
 ///
 /// # Errors
@@ -968,9 +978,13 @@ fn staircase(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: Option<f64>, want_z: bool)
             break;
         }
         // A ← diag(I, Uᵀ) A diag(I, U), likewise B and Z.
-        compression.apply_left(&mut at, k);
+        // Rows k.. of A are zero left of the feed block (the staircase so far), and rows k.. of
+        // B are zero after the first step.
+        compression.apply_left(&mut at, k, prev);
         compression.apply_right(&mut at, k);
-        compression.apply_left(&mut bt, k);
+        if first {
+            compression.apply_left(&mut bt, k, 0);
+        }
         if want_z {
             compression.apply_right(&mut z, k);
         }
@@ -1111,14 +1125,14 @@ fn jacobi_left_singular(r: &DMatrix<f64>) -> Result<(Vec<f64>, DMatrix<f64>)> {
 }
 
 impl RowCompression {
-    /// `M[k.., :] ← Uᵀ M[k.., :]`.
-    fn apply_left(&self, m: &mut DMatrix<f64>, k: usize) {
+    /// `M[k.., from..] ← Uᵀ M[k.., from..]` (the columns before `from` must be zero in rows `k..`).
+    fn apply_left(&self, m: &mut DMatrix<f64>, k: usize, from: usize) {
         let rows = m.nrows() - k;
         for (j, (v, tau)) in self.reflectors.iter().enumerate() {
             if *tau == 0.0 {
                 continue;
             }
-            for col in 0..m.ncols() {
+            for col in from..m.ncols() {
                 let mut c = m.view_mut((k + j, col), (rows - j, 1));
                 let w = tau * v.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>();
                 c.iter_mut().zip(v).for_each(|(e, vi)| *e -= w * vi);
@@ -1126,8 +1140,9 @@ impl RowCompression {
         }
         let t = self.u_small.nrows();
         if t > 0 {
-            let top = self.u_small.tr_mul(&m.rows(k, t));
-            m.rows_mut(k, t).copy_from(&top);
+            let cols = m.ncols() - from;
+            let top = self.u_small.tr_mul(&m.view((k, from), (t, cols)));
+            m.view_mut((k, from), (t, cols)).copy_from(&top);
         }
     }
 

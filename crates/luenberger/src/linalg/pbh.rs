@@ -28,8 +28,11 @@ use rayon::prelude::*;
 pub const MAX_INVERSE_ITERATIONS: usize = 60;
 
 /// The inverse iteration stops when an estimate of `σ_min` improves on the previous one by less
-/// than this fraction.
-pub const INVERSE_ITERATION_TOLERANCE: f64 = 1e-13;
+/// than this fraction. The iteration contracts the error by `(σ₁/σ₂)⁴` per step, so the estimate
+/// is then within about this fraction of `σ_min` (the margins are reported, and decided against
+/// `√eps`-relative tolerances, to far fewer digits). Measured at 500 states: about 14 steps per
+/// mode at `1e-11`, the solves then cost three times the QR.
+pub const INVERSE_ITERATION_TOLERANCE: f64 = 1e-8;
 
 /// Below this many states the modes are evaluated on one thread (the parallel split costs more
 /// than it saves).
@@ -342,7 +345,7 @@ mod tests {
             for (&z, &s) in points.iter().zip(&got) {
                 let want = dense(&a, &c, z);
                 assert!(
-                    (s - want).abs() <= 1e-9 * want + 1e-14,
+                    (s - want).abs() <= 1e-7 * want + 1e-14,
                     "n = {n}, p = {p}, λ = {z}: {s:e} vs {want:e}"
                 );
             }
@@ -365,7 +368,7 @@ mod tests {
         assert!(got[0] < 1e-14, "{:e}", got[0]);
         for (k, &z) in points.iter().enumerate() {
             let want = dense(&a, &c, z);
-            assert!((got[k] - want).abs() <= 1e-9 * want + 1e-14, "λ = {z}: {:e} vs {want:e}", got[k]);
+            assert!((got[k] - want).abs() <= 1e-7 * want + 1e-14, "λ = {z}: {:e} vs {want:e}", got[k]);
         }
         // A = I, C of rank 1: σ_min is 0 at λ = 1 (n − 1 directions unseen).
         let form = PbhForm::new(&DMatrix::identity(4, 4), &DMatrix::from_element(1, 4, 1.0)).unwrap();
@@ -382,7 +385,7 @@ mod tests {
             let got = form.sigma_mins(&ev);
             for (&z, &g) in ev.iter().zip(&got) {
                 let want = dense(&a, &c, z);
-                assert!((g - want).abs() <= 1e-9 * want.max(1e-300), "s = {s:e}: {g:e} vs {want:e}");
+                assert!((g - want).abs() <= 1e-7 * want.max(1e-300), "s = {s:e}: {g:e} vs {want:e}");
             }
         }
     }

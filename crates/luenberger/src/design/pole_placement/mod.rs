@@ -642,8 +642,11 @@ pub(crate) fn check_uncontrollable(
     let at = a.transpose();
     let bt = b.transpose();
     let mut used = vec![false; poles.len()];
-    for lambda in linalg::eigenvalues(a)? {
-        let sigma = linalg::pbh_sigma_min(&at, &bt, lambda)?;
+    // One Hessenberg reduction serves every mode (issue 16): O(n³) in all, not an SVD per mode.
+    let form = linalg::pbh::PbhForm::new(&at, &bt)?;
+    let eigenvalues = form.eigenvalues()?;
+    let sigmas = form.sigma_mins(&eigenvalues);
+    for (lambda, sigma) in eigenvalues.into_iter().zip(sigmas) {
         if sigma > options.controllability_tolerance * scale {
             continue;
         }
