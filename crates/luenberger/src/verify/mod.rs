@@ -18,7 +18,6 @@ pub use self::encoder::*;
 pub use self::metrics::*;
 pub use self::plant::*;
 pub use self::run::*;
-pub use self::runtime::*;
 pub use self::separation::*;
 pub use self::simulate::*;
 pub use self::sweep::*;

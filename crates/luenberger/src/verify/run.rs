@@ -154,8 +154,8 @@ pub struct SimulationReport {
 ///
 /// # Errors
 /// [`Error::InvalidArgument`] for zero steps, a delay not shorter than the run, a plant whose
-/// period or sizes differ from the design's, a bad encoder setting or divergence limit, or sizes
-/// the runtime is not built for; [`Error::Shape`] / [`Error::NonFinite`] for bad vectors; the
+/// period or sizes differ from the design's, or a bad encoder setting or divergence limit;
+/// [`Error::Shape`] / [`Error::NonFinite`] for bad vectors; the
 /// errors of `deploy` for the designs; a plant's own error (e.g. a singular inertia), which
 /// ends the run. A plant that blows up is not an error: the report's status says where, and the
 /// trajectory up to there is kept.
@@ -209,7 +209,7 @@ pub fn simulate_plant(
         None => op.map(|o| o.u.clone()).unwrap_or_else(|| DVector::zeros(m)),
     };
     let mut rt = runtime(observer, controller.map(|k| (k, limits.as_ref())))?;
-    rt.reset(xhat0.as_slice());
+    rt.reset(xhat0.as_slice())?;
     plant.reset(options.x0.as_slice())?;
     let mut encoder = options.encoder.start(p)?;
 

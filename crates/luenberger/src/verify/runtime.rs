@@ -1,20 +1,23 @@
 //! The shipped runtime in the simulation loop, behind one small trait over slices so that the
-//! loop is written once for every size.
+//! loop is written once.
 //!
-//! The loop runs `luenberger-runtime`'s `Observer::update` (observer only) or
-//! `ObserverController::step` (controller in the loop): the deployed code, not a
-//! re-implementation. The types are fixed-size, so the sizes are dispatched from a table
-//! ([`RUNTIME_SIZES`]).
+//! The loop runs `luenberger-runtime`'s run-time-sized `DynObserver::update` (observer only) or
+//! `DynObserverController::step` (controller in the loop), built by
+//! [`deploy::dyn_observer`](crate::deploy::dyn_observer) and
+//! [`deploy::dyn_observer_controller`](crate::deploy::dyn_observer_controller): the deployed code
+//! (the same step implementation as the fixed-size types, bit for bit), not a re-implementation,
+//! at any size.
 
 use crate::deploy;
 use crate::design::{ObserverDesign, StateFeedbackDesign};
-use crate::error::{Error, Result};
-use luenberger_runtime::{InputLimits, Observer, ObserverController};
+use crate::error::Result;
+use luenberger_runtime::{DynInputLimits, DynObserver, DynObserverController};
 
-/// One step of an observer (and optionally a controller) over slices.
+/// One step of an observer (and optionally a controller) over slices. The caller checks the
+/// lengths (the simulation's options are validated against the design's sizes before the loop).
 pub(crate) trait LoopStep: Send {
     /// Restarts from the raw estimate `xhat0`.
-    fn reset(&mut self, xhat0: &[f64]);
+    fn reset(&mut self, xhat0: &[f64]) -> Result<()>;
     /// Observer only: one update with the measurement and input of this sample.
     fn update(&mut self, y: &[f64], u: &[f64]);
     /// Controller in the loop: one period, the command to apply written to `u`.
@@ -23,94 +26,83 @@ pub(crate) trait LoopStep: Send {
     fn estimate(&self, out: &mut [f64]);
 }
 
-impl<const NX: usize, const NU: usize, const NY: usize> LoopStep for Observer<f64, NX, NU, NY> {
-    fn reset(&mut self, xhat0: &[f64]) {
-        Observer::reset(self, &array(xhat0));
+impl LoopStep for DynObserver<f64> {
+    fn reset(&mut self, xhat0: &[f64]) -> Result<()> {
+        DynObserver::reset(self, xhat0).map_err(crate::Error::Runtime)
     }
     fn update(&mut self, y: &[f64], u: &[f64]) {
-        Observer::update(self, &array(y), &array(u));
+        // A rejected measurement (NaN from a diverging plant) is the runtime's fault policy at
+        // work: the loop records what the deployed code does with it.
+        let _ = DynObserver::update(self, y, u);
     }
     fn step(&mut self, y: &[f64], u: &mut [f64]) {
         // No controller: the input given is applied unchanged.
-        let held: [f64; NU] = array(u);
-        Observer::update(self, &array(y), &held);
+        let _ = DynObserver::update(self, y, u);
     }
     fn estimate(&self, out: &mut [f64]) {
-        out.copy_from_slice(&Observer::estimate(self));
+        out.copy_from_slice(DynObserver::estimate(self));
     }
 }
 
-impl<const NX: usize, const NU: usize, const NY: usize> LoopStep for ObserverController<f64, NX, NU, NY> {
-    fn reset(&mut self, xhat0: &[f64]) {
-        self.observer_mut().reset(&array(xhat0));
+impl LoopStep for DynObserverController<f64> {
+    fn reset(&mut self, xhat0: &[f64]) -> Result<()> {
+        self.observer_mut().reset(xhat0).map_err(crate::Error::Runtime)
     }
     fn update(&mut self, y: &[f64], u: &[f64]) {
-        self.observer_mut().update(&array(y), &array(u));
+        let _ = self.observer_mut().update(y, u);
     }
     fn step(&mut self, y: &[f64], u: &mut [f64]) {
-        let out = ObserverController::step(self, &array(y));
-        u.copy_from_slice(&out.u);
+        let out = DynObserverController::step(self, y);
+        u.copy_from_slice(out.u);
     }
     fn estimate(&self, out: &mut [f64]) {
-        out.copy_from_slice(&self.observer().estimate());
+        out.copy_from_slice(self.observer().estimate());
     }
 }
-
-/// A fixed-size copy of a slice whose length the caller has checked.
-fn array<const N: usize>(s: &[f64]) -> [f64; N] {
-    core::array::from_fn(|i| s.get(i).copied().unwrap_or(0.0))
-}
-
-/// The sizes `(states, inputs, outputs)` the simulation can run the fixed-size runtime at: the
-/// lesson's 2-DOF arm (4, 2, 2), a 1-DOF joint (2, 1, 1), the double pendulum, the UR5 (12, 6, 6)
-/// and the Panda (14, 7, 7).
-pub const RUNTIME_SIZES: [(usize, usize, usize); 5] =
-    [(2, 1, 1), (4, 2, 2), (6, 3, 3), (12, 6, 6), (14, 7, 7)];
-
-macro_rules! dispatch {
-    ($n:expr, $m:expr, $p:expr, $make:ident; $(($nx:literal, $nu:literal, $ny:literal)),*) => {
-        match ($n, $m, $p) {
-            $(($nx, $nu, $ny) => Some($make::<$nx, $nu, $ny> as Maker),)*
-            _ => None,
-        }
-    };
-}
-
-type Maker =
-    fn(&ObserverDesign, Option<(&StateFeedbackDesign, Option<&Limits>)>) -> Result<Box<dyn LoopStep>>;
 
 /// Saturation bounds, raw units, one per input.
 pub(crate) type Limits = (Vec<f64>, Vec<f64>);
 
-fn make<const NX: usize, const NU: usize, const NY: usize>(
-    observer: &ObserverDesign,
-    controller: Option<(&StateFeedbackDesign, Option<&Limits>)>,
-) -> Result<Box<dyn LoopStep>> {
-    match controller {
-        None => Ok(Box::new(deploy::observer::<f64, NX, NU, NY>(observer)?)),
-        Some((k, limits)) => {
-            let lim = limits.map(|(lo, hi)| InputLimits::<f64, NU> { lower: array(lo), upper: array(hi) });
-            Ok(Box::new(deploy::observer_controller::<f64, NX, NU, NY>(observer, k, lim.as_ref())?))
-        }
-    }
-}
-
-/// The deployed runtime for these designs, boxed behind [`LoopStep`].
+/// The deployed run-time-sized runtime for these designs, boxed behind [`LoopStep`].
 pub(crate) fn runtime(
     observer: &ObserverDesign,
     controller: Option<(&StateFeedbackDesign, Option<&Limits>)>,
 ) -> Result<Box<dyn LoopStep>> {
-    let (n, m, p) = (observer.model.a().nrows(), observer.model.b().ncols(), observer.model.c().nrows());
-    let maker: Option<Maker> =
-        dispatch!(n, m, p, make; (2, 1, 1), (4, 2, 2), (6, 3, 3), (12, 6, 6), (14, 7, 7));
-    match maker {
-        Some(f) => f(observer, controller),
-        None => Err(Error::InvalidArgument {
-            what: "observer design",
-            value: format!("{n} states, {m} inputs, {p} outputs"),
-            reason: format!(
-                "the simulation runs the fixed-size runtime at the sizes (states, inputs, outputs) {RUNTIME_SIZES:?}"
-            ),
-        }),
+    match controller {
+        None => Ok(Box::new(deploy::dyn_observer::<f64>(observer)?)),
+        Some((k, limits)) => {
+            let lim = limits.map(|(lower, upper)| DynInputLimits { lower: &lower[..], upper: &upper[..] });
+            Ok(Box::new(deploy::dyn_observer_controller::<f64>(k, observer, lim.as_ref())?))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{observer_gain, Complex, DiscreteStateSpace, Model, ObserverForm, PlaceOptions};
+    use nalgebra::DMatrix;
+
+    /// A size no fixed-size table held (5 states, 1 input, 1 output): a chain of integrators.
+    #[test]
+    fn any_size_runs_through_the_run_time_sized_runtime() {
+        let n = 5;
+        let a = DMatrix::from_fn(n, n, |i, j| if i == j || j == i + 1 { 1.0 } else { 0.0 });
+        let b = DMatrix::from_fn(n, 1, |i, _| if i == n - 1 { 1.0 } else { 0.0 });
+        let c = DMatrix::from_fn(1, n, |_, j| if j == 0 { 1.0 } else { 0.0 });
+        let sys = DiscreteStateSpace::new(a, b, c, None, 0.01).unwrap();
+        let poles: Vec<Complex<f64>> = (0..n).map(|i| Complex::new(0.1 * i as f64, 0.0)).collect();
+        let obs =
+            observer_gain(&Model::Discrete(sys), &poles, ObserverForm::Predictor, &PlaceOptions::default())
+                .unwrap();
+        let mut rt = runtime(&obs, None).unwrap();
+        rt.reset(&[0.0; 5]).unwrap();
+        rt.update(&[1.0], &[0.0]);
+        let mut x = [0.0; 5];
+        rt.estimate(&mut x);
+        // One predictor step from 0 with y = 1: x̂ = L · 1.
+        for (xi, li) in x.iter().zip(obs.gain.column(0).iter()) {
+            assert!((xi - li).abs() <= 1e-12 * li.abs().max(1.0), "{xi} vs {li}");
+        }
     }
 }
