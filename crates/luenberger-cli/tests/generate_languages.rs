@@ -8,7 +8,8 @@
 //! each language's printed estimates and commands must match it to 1e-12 relative (norm-wise per
 //! vector, f64). The generated self-test must also print `selftest: PASS`: it checks the NaN
 //! measurement (rejected, counted, prediction kept), the health counters and `reinitialize`
-//! against the design tool's mirror of the fault policy.
+//! against the design tool's mirror of the fault policy; the test reads the NaN step's status and
+//! the health line itself too, for every language, the generated Rust (on the runtime) included.
 //!
 //! A language whose toolchain is missing is skipped with a message, unless the environment
 //! variable `CI` is set: then it is a failure.
@@ -359,15 +360,10 @@ fn check_case(example: &str, sizes: (usize, usize, usize), langs: &[&str], singl
             continue;
         }
         let text = run_language(lang, &out.join(lang), &spec);
-        // The Rust target's self-test covers the finite steps only (the fault policy lives in the
-        // runtime); every other target's covers the NaN step, health and reinitialize too.
+        // Every target's self-test covers the NaN step, the health counters and reinitialize
+        // (the Rust target's on luenberger-runtime's step, where its fault policy lives).
         assert!(text.contains("selftest: PASS"), "{lang} {case}: self-test failed:\n{text}");
-        if lang != "rust" {
-            assert!(
-                text.lines().any(|l| l.starts_with("h ") && l.ends_with(" 1 1 1")),
-                "{lang} {case}: health line\n{text}"
-            );
-        }
+        check_nan_step(lang, &case, &text, &spec);
         let mut got = parse(&text, sizes.1);
         // Compare the finite steps with the runtime; the NaN step was checked by the self-test.
         let finite = want["x"].len();
@@ -377,6 +373,39 @@ fn check_case(example: &str, sizes: (usize, usize, usize), langs: &[&str], singl
         compare(lang, &case, &got, &want, if single { TOL_F32 } else { TOL_F64 });
     }
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The NaN measurement of the sequence's last step, as each target printed it: rejected with
+/// status 1 (non-finite measurement) on the observer (and the controller), and counted by the
+/// health line `h accepted rejected consecutive last_fault` as `steps − 1` accepted, 1 rejected,
+/// 1 consecutive, last fault 1. This is checked here as well as inside the self-test, so a
+/// self-test that skipped the step could not pass.
+fn check_nan_step(lang: &str, case: &str, text: &str, s: &Spec) {
+    let steps = s.selftest_f64.ys.len();
+    let last = steps - 1;
+    assert!(
+        s.selftest_f64.ys[last].iter().any(Option::is_none)
+            && s.selftest_f32.ys[last].iter().any(Option::is_none),
+        "{case}: the sequence's last measurement is NaN"
+    );
+    let status = |tag: &str| -> Option<String> {
+        text.lines()
+            .find(|l| l.split_whitespace().take(2).eq([tag, &last.to_string()].iter().map(|x| &**x)))
+            .and_then(|l| l.split_whitespace().nth(2).map(str::to_string))
+    };
+    assert_eq!(status("x").as_deref(), Some("1"), "{lang} {case}: status of the NaN step\n{text}");
+    if s.controller.is_some() {
+        assert_eq!(
+            status("u").as_deref(),
+            Some("1"),
+            "{lang} {case}: controller status of the NaN step\n{text}"
+        );
+    }
+    let want = format!("h {} 1 1 1", steps - 1);
+    assert!(
+        text.lines().any(|l| l.split_whitespace().collect::<Vec<_>>().join(" ") == want),
+        "{lang} {case}: health line `{want}` not printed\n{text}"
+    );
 }
 
 const ALL: &[&str] = &["c", "cpp", "java", "python", "matlab", "wolfram", "rust"];
@@ -405,4 +434,57 @@ fn panda_observer_controller_in_every_language_matches_the_runtime() {
 fn f32_c_and_rust_match_the_f32_runtime() {
     check_case("two_dof_observer_controller.toml", (4, 2, 2), &["c", "rust", "cpp", "java"], true);
     check_case("panda_observer_controller.toml", (14, 7, 7), &["c", "rust"], true);
+}
+
+/// `luenberger generate`'s bad input (issue #13): an unknown language, a non-empty output
+/// directory without `--force` (the existing file untouched), a name that cannot be an
+/// identifier, a scalar a target cannot handle, and a missing design file are each exit 2 with a
+/// message naming the problem; `--force` then overwrites, and no temporary file is left.
+#[test]
+fn generate_rejects_bad_input_with_exit_2_and_never_clobbers() {
+    let out = std::env::temp_dir().join(format!("luenberger-generate-bad-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let design = repo().join("examples/two_dof.toml");
+    let (design, out_s) = (design.to_str().unwrap(), out.to_str().unwrap());
+    let gen = |extra: &[&str]| {
+        let mut args = vec!["generate", design, "--out", out_s];
+        args.extend_from_slice(extra);
+        let o = Command::new(env!("CARGO_BIN_EXE_luenberger")).args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        (o.status.code().unwrap_or(-1), err)
+    };
+    for (extra, needle) in [
+        (&["--lang", "fortran"][..], "fortran"),
+        (&["--lang", "c", "--name", "class"][..], "class"),
+        (&["--lang", "c", "--name", "2dof"][..], "2dof"),
+        (&["--lang", "wolfram", "--scalar", "f32"][..], "f32"),
+        (&["--lang", "c", "--scalar", "f16"][..], "f16"),
+    ] {
+        let (code, err) = gen(extra);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+        assert!(!out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(), "{extra:?} wrote files");
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_luenberger"))
+        .args(["generate", "no/such/design.toml", "--out", out_s, "--lang", "c"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "missing design file");
+    std::fs::create_dir_all(out.join("c")).unwrap();
+    let mine = out.join("c/two_dof_observer.c");
+    std::fs::write(&mine, "/* mine */").unwrap();
+    let (code, err) = gen(&["--lang", "c"]);
+    assert_eq!(code, 2, "non-empty directory without --force: {err}");
+    assert_eq!(std::fs::read_to_string(&mine).unwrap(), "/* mine */", "clobbered without --force");
+    let (code, err) = gen(&["--lang", "c", "--force"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&mine).unwrap().contains("two_dof_observer_update"));
+    let tmp: Vec<_> = std::fs::read_dir(out.join("c"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("tmp"))
+        .collect();
+    assert!(tmp.is_empty(), "{tmp:?}");
+    let _ = std::fs::remove_dir_all(&out);
 }
