@@ -152,3 +152,40 @@ fn bad_simulate_values_are_rejected_with_their_location() {
     let (code, _, err) = run(&["simulate", "examples/two_dof_simulate.toml", "--steps", "-3"]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// `luenberger demo` (issue #13 with #12): the convergence experiment's plots are written into
+/// `OUT/plots/` (error norm, velocities, pole map; complete SVG with text and PNG each), the
+/// output says where, the experiment still converges, and a second run without `--force` is
+/// refused (exit 2) without touching the plots.
+#[test]
+fn demo_writes_the_experiment_plots_and_says_so() {
+    let dir = temp_dir("demo");
+    let out_dir = dir.join("luenberger-demo");
+    let out_arg = out_dir.to_str().unwrap();
+    let (code, out, err) = run(&["demo", "--out", out_arg]);
+    assert_eq!(code, 0, "{err}\n{out}");
+    let plots = out_dir.join("plots");
+    assert!(out.contains("Plots") && out.contains(&format!("6 files in {}/", plots.display())), "{out}");
+    for name in ["error", "velocity", "poles"] {
+        assert!(out.contains(&format!("{name}.png")), "{name}.png not named in\n{out}");
+        let png = std::fs::read(plots.join(format!("{name}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}.png");
+        let svg = std::fs::read_to_string(plots.join(format!("{name}.svg"))).unwrap();
+        assert!(svg.trim_end().ends_with("</svg>") && svg.contains("<text"), "{name}.svg");
+    }
+    assert!(out.contains("error below 1e-6 of its start after"), "{out}");
+    assert!(out_dir.join("cpp").is_dir() && out_dir.join("rust").is_dir());
+    let leftovers: Vec<_> = std::fs::read_dir(&plots)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let before = std::fs::read(plots.join("error.svg")).unwrap();
+    let (code, _, err) = run(&["demo", "--out", out_arg]);
+    assert_eq!(code, 2, "a non-empty output directory without --force: {err}");
+    assert_eq!(std::fs::read(plots.join("error.svg")).unwrap(), before);
+    let (code, _, err) = run(&["demo", "--out", out_arg, "--force"]);
+    assert_eq!(code, 0, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,6 +1,8 @@
 //! `luenberger demo`: the lesson's 2-DOF arm, built in (no file needed). Prints the design report,
-//! runs the convergence experiment (the plant started away from the estimate) and generates the
-//! observer and controller in all seven languages into `./luenberger-demo/`.
+//! runs the convergence experiment (the plant started away from the estimate, the observer in the
+//! deployed runtime), generates the observer and controller in all seven languages into
+//! `./luenberger-demo/` and writes the experiment's plots (error norm, velocities, pole map; SVG
+//! and PNG) into `./luenberger-demo/plots/`.
 //!
 //! Conventions: `u = u0 − K (x̂ − x0)`, closed loop `A − B K`; observer error dynamics `A − L C`
 //! (predictor form); state order `[q1, q2, q̇1, q̇2]`.
@@ -8,10 +10,10 @@
 use crate::commands::design::design;
 use crate::commands::generate;
 use crate::design_file;
-use crate::CliError;
+use crate::{plot, CliError};
 use clap::Args;
-use luenberger::verify::simulate_observer;
-use luenberger::DVector;
+use luenberger::verify::DiscreteLinearPlant;
+use luenberger::{analysis, simulate_plant, DVector, Model, SimulationOptions};
 use luenberger_codegen::{Language, Precision};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -44,8 +46,11 @@ u_min = [-10.0, -10.0]
 u_max = [10.0, 10.0]
 "#;
 
-/// Samples of the convergence experiment.
-pub const DEMO_STEPS: usize = 40;
+/// Samples of the convergence experiment (0.1 s at 1 kHz).
+pub const DEMO_STEPS: usize = 100;
+
+/// The folder under the output directory that receives the plots.
+pub const PLOTS_DIR: &str = "plots";
 
 /// Arguments of `luenberger demo`.
 #[derive(Debug, Args)]
@@ -114,13 +119,18 @@ pub fn run(args: &DemoArgs) -> Result<(), CliError> {
     }
 
     println!("\n{}", style.heading("Convergence experiment"));
-    println!("  plant starts at q = (0.1, -0.05) rad at rest, the observer at zero; no input.");
-    let x0 = DVector::from_vec(vec![0.1, -0.05, 0.0, 0.0]);
-    let xhat0 = DVector::zeros(4);
-    let inputs = vec![DVector::zeros(2); DEMO_STEPS];
-    let sim = simulate_observer(obs, &x0, &xhat0, &inputs)?;
+    println!("  plant starts at q = (0.1, -0.05) rad at rest, the observer at zero; no input;");
+    println!("  the observer runs in the deployed runtime (luenberger-runtime) on the linear plant.");
+    let Model::Discrete(dsys) = &obs.model else {
+        return Err(CliError::Internal("the built-in design is not discrete".into()));
+    };
+    let mut plant = DiscreteLinearPlant::new(dsys);
+    let mut sim_opts = SimulationOptions::new(DEMO_STEPS, DVector::from_vec(vec![0.1, -0.05, 0.0, 0.0]));
+    sim_opts.xhat0 = Some(DVector::zeros(4));
+    sim_opts.input = Some(DVector::zeros(2));
+    let sim = simulate_plant(&mut plant, obs, None, &sim_opts, None)?;
     println!("  {:>6}  {:>12}", "step", "|x - xhat|");
-    for k in [0usize, 1, 2, 3, 5, 10, 20, DEMO_STEPS - 1] {
+    for k in [0usize, 1, 2, 3, 5, 10, 20, 40, DEMO_STEPS - 1] {
         println!("  {k:>6}  {:>12.3e}", sim.error_norms[k]);
     }
     let first = sim.error_norms[0];
@@ -129,8 +139,6 @@ pub fn run(args: &DemoArgs) -> Result<(), CliError> {
         Some(k) => println!("  error below 1e-6 of its start after {k} steps ({} ms)", k),
         None => println!("  error still above 1e-6 of its start after {DEMO_STEPS} steps"),
     }
-    // Plots: the simulation issue adds SVG/PNG output; when it lands, write the error-norm and
-    // estimate plots of `sim` into `args.out` here.
 
     println!("\n{}", style.heading("Generated code"));
     let spec = generate::spec(&file, &out, None)?;
@@ -145,6 +153,7 @@ pub fn run(args: &DemoArgs) -> Result<(), CliError> {
             .collect();
         println!("    {:<8} {}", l.name(), names.join(", "));
     }
+
     println!("\n  Try the C++ observer (Eigen 3, g++):");
     println!(
         "    cd {}/cpp && c++ -std=c++17 -O2 -I/usr/include/eigen3 {}_selftest.cpp -o selftest && ./selftest",
@@ -152,5 +161,25 @@ pub fn run(args: &DemoArgs) -> Result<(), CliError> {
         spec.names.snake
     );
     println!("  Every folder has a self-test; docs/deploy.md shows each language in a control loop.");
+
+    // The plots go in after the code (the code's writer refuses a non-empty directory).
+    let dir = args.out.join(PLOTS_DIR);
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| CliError::Internal(format!("cannot create {}: {e}", dir.display())))?;
+    let ad = dsys.a();
+    let open_loop = analysis::eigenvalues(ad)?;
+    let ctrl_poles = analysis::eigenvalues(&(ad - dsys.b() * &ctl.gain))?;
+    let obs_poles = analysis::eigenvalues(&luenberger::design::error_dynamics(obs))?;
+    let plot_err = |e: Box<dyn std::error::Error>| CliError::Internal(format!("plotting failed: {e}"));
+    let names = vec!["q1".to_string(), "q2".to_string()];
+    let mut plots = plot::error_norm(&dir, &sim).map_err(plot_err)?;
+    plots.extend(plot::velocities(&dir, &sim, &names).map_err(plot_err)?);
+    plots.extend(plot::pole_map(&dir, &open_loop, &ctrl_poles, &obs_poles).map_err(plot_err)?);
+    let plot_names: Vec<String> =
+        plots.iter().filter_map(|p| p.file_name().map(|f| f.to_string_lossy().into_owned())).collect();
+    println!("\n{}", style.heading("Plots"));
+    println!("  {} files in {}/: {}", plots.len(), dir.display(), plot_names.join(", "));
+    println!("  (error norm on a log axis, true/estimated/finite-differenced velocities, pole map)");
+
     Ok(())
 }
