@@ -11,6 +11,7 @@ mod design;
 mod observer;
 mod results;
 mod robot;
+mod simulate;
 
 use numpy::PyArray1;
 use pyo3::create_exception;
@@ -198,6 +199,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(design::observer_gain, m)?)?;
     m.add_function(wrap_pyfunction!(design::reduced_observer_gain, m)?)?;
     m.add_function(wrap_pyfunction!(design::faster_poles, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(design::_bench_place_rust, m)?)?;
     m.add_function(wrap_pyfunction!(robot::_bench_linearize_rust, m)?)?;
     m.add_class::<results::PlacementResult>()?;

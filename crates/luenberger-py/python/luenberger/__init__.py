@@ -80,6 +80,8 @@ __all__ = [
     "controllability",
     "reduced_observer_gain",
     "faster_poles",
+    "simulate",
+    "SimulationResult",
 ]
 
 try:
@@ -716,3 +718,157 @@ def linearize_urdf(path, q0, qd0=None, tau0=None, *, joints=None, lock=None, mea
                                 _names(joints, "joints"), _lock(lock), _names(measured, "measured"),
                                 _string(mimic, "mimic", "follow, lock"),
                                 g, _string(damping, "damping", "viscous, rigid_body"))
+
+
+class SimulationResult:
+    """What :func:`simulate` returns: trajectories as numpy arrays (one row per period
+    ``k = 0 … steps_run - 1``), the metrics and the status.
+
+    Attributes
+    ----------
+    times : ndarray (steps_run,)
+        ``k * dt``.
+    states, estimates : ndarray (steps_run, n)
+        True plant states ``x[k]`` and the runtime's estimate of them (the prediction
+        ``xhat[k|k-1]`` in the predictor form, the filtered ``xhat[k|k]`` in the current form).
+    measurements : ndarray (steps_run, p)
+        Encoder outputs given to the observer.
+    inputs : ndarray (steps_run, m)
+        Inputs applied over each period.
+    fd_velocity, filtered_velocity : ndarray (steps_run, pairs)
+        Finite-differenced encoder velocity per (position output, velocity state) pair, and the
+        same low-pass filtered at the observer's bandwidth (empty when ``C`` is not ``[I 0]``).
+    error_norms : ndarray (steps_run,)
+        ``||x[k] - xhat[k]||_2``.
+    gain : ndarray (n, p)
+        The observer gain designed (``L`` or ``M``).
+    metrics : dict
+        ``initial_error``, ``final_error``, ``settling_steps`` (steps until the error falls by
+        1e-3 and stays there, or ``None``), ``peak_amplification``, ``steady_state_error``,
+        ``filter_bandwidth`` (rad/s), ``rms_from``, ``velocity_rms`` (a list of dicts: ``output``,
+        ``state``, ``observer``, ``finite_difference``, ``filtered``); defined in
+        ``docs/verification.md``.
+    status : {"completed", "diverged"}
+        ``diverged_step`` and ``diverged_norm`` are set when the plant state blew up (the
+        trajectories hold the periods before).
+    warnings : list of str
+    """
+
+    def __init__(self, d: dict):
+        self.times = d["times"]
+        self.states = d["states"]
+        self.estimates = d["estimates"]
+        self.measurements = d["measurements"]
+        self.inputs = d["inputs"]
+        self.fd_velocity = d["fd_velocity"]
+        self.filtered_velocity = d["filtered_velocity"]
+        self.error_norms = d["error_norms"]
+        self.gain = d["gain"]
+        self.dt = d["dt"]
+        self.steps_run = d["steps_run"]
+        self.status = d["status"]
+        self.diverged_step = d.get("diverged_step")
+        self.diverged_norm = d.get("diverged_norm")
+        self.metrics = d["metrics"]
+        self.warnings = d["warnings"]
+
+    def __repr__(self) -> str:
+        return (f"SimulationResult(status={self.status!r}, steps_run={self.steps_run}, "
+                f"final_error={self.metrics['final_error']:.3e})")
+
+
+def _nonnegative_int(x, name: str) -> int:
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer)) or x < 0:
+        raise LuenbergerError(f"{name} must be a non-negative integer, got {x!r}")
+    return int(x)
+
+
+def simulate(sys, poles, x0, steps: int, *, form: str = "predictor", method: str = "auto", plant=None,
+             xhat0=None, u=None, counts_per_revolution: Optional[float] = None, noise_std: float = 0.0,
+             seed: int = 0, delay: int = 0) -> SimulationResult:
+    """Designs an observer on the discrete model ``sys`` and runs it, in the deployed runtime
+    (``luenberger-runtime``, the code that goes on the robot), against a plant for ``steps``
+    periods.
+
+    Each period ``k``: the plant's output goes through the encoder (quantized, noisy, delayed as
+    asked); the runtime takes the measurement and the input held on the plant; the plant
+    advances one period with that input held (ZOH). Error dynamics ``Ad - L C`` (predictor) or
+    ``(I - M C) Ad`` (current).
+
+    Parameters
+    ----------
+    sys : StateSpace
+        The discrete design model (``dt`` set), e.g. from :func:`c2d`.
+    poles : array_like of complex
+        Observer error-dynamics poles (discrete, inside the unit circle for a stable observer).
+    x0 : array_like
+        Initial plant state.
+    steps : int
+        Periods to run (> 0).
+    form : {"predictor", "current"}
+    method : str
+        Placement method, as in :func:`place`.
+    plant : StateSpace, optional
+        Default: the design model itself (then the error obeys the error dynamics exactly). A
+        continuous :class:`StateSpace` (``dt=None``) is integrated exactly over each period with
+        the input held (ZOH) at ``sys.dt``, so a design made at one sample time can be tried on
+        the plant sampled at another (``c2d`` the same continuous model at a different ``dt``).
+    xhat0 : array_like, optional
+        Initial estimate (default zero).
+    u : array_like, optional
+        Input held on the plant and given to the observer at every step (default zero).
+    counts_per_revolution : float, optional
+        Encoder resolution: outputs quantized to ``2 pi / counts`` (default none).
+    noise_std : float
+        Standard deviation of seeded Gaussian measurement noise (default 0).
+    seed : int
+        Seed of the noise.
+    delay : int
+        Measurement delay in whole samples (shorter than the run).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    LuenbergerError
+        For a continuous ``sys``, non-positive ``steps``, a negative or NaN noise level or count
+        resolution, a delay not shorter than the run, wrong sizes or non-finite vectors, or a
+        failed placement.
+
+    Examples
+    --------
+    The lesson's experiment: the 2-DOF arm, ``x0 = [0.1, 0, -0.2, 0]``, ``xhat0 = 0``, ``u = 0``,
+    1000 steps at 1 ms.
+
+    >>> import luenberger
+    >>> A = [[0, 1, 0, 0], [0, -1, 0, 0], [0, 0, 0, 1], [0, 0, 0, -1]]  # [q1, qd1, q2, qd2]
+    >>> B = [[0, 0], [5, 0], [0, 0], [0, 5]]
+    >>> C = [[1, 0, 0, 0], [0, 0, 1, 0]]
+    >>> sys = luenberger.c2d(A, B, C, dt=0.001)
+    >>> r = luenberger.simulate(sys, [0.3, 0.35, 0.4, 0.45], [0.1, 0, -0.2, 0], 1000)
+    >>> r.states.shape, r.status
+    ((1000, 4), 'completed')
+    >>> bool(r.metrics["final_error"] < 1e-12)
+    True
+    """
+    if not isinstance(sys, StateSpace):
+        raise LuenbergerError("simulate(sys, ...): sys must be a discrete StateSpace (for example from c2d)")
+    if sys.dt is None:
+        raise LuenbergerError("simulate: sys is continuous (dt=None); discretize it first, e.g. c2d(sys, dt=...)")
+    steps = _count(steps, "steps")
+    form = _string(form, "form", "predictor, current")
+    plant_mats = None
+    if plant is not None:
+        if not isinstance(plant, StateSpace) or plant.dt is not None:
+            raise LuenbergerError("plant must be a continuous StateSpace (dt=None); "
+                                  "leave it out to simulate on the discrete design model")
+        plant_mats = (plant.A, plant.B, plant.C, plant.D)
+    opt = (lambda v, name: None if v is None else vector(v, name).tolist())
+    counts = None if counts_per_revolution is None else _real(counts_per_revolution, "counts_per_revolution")
+    noise = _real(noise_std, "noise_std")
+    d = _core.simulate(sys.A, sys.B, sys.C, sys.D, sys.dt, _poles(poles), form, _method(method),
+                       vector(x0, "x0").tolist(), steps, opt(xhat0, "xhat0"), opt(u, "u"), plant_mats,
+                       counts, noise, _nonnegative_int(seed, "seed"), _nonnegative_int(delay, "delay"))
+    return SimulationResult(d)

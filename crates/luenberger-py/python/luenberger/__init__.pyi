@@ -370,3 +370,41 @@ def linearize_urdf(
     gravity: Optional[ArrayLike] = ...,
     damping: str = ...,
 ) -> Linearization: ...
+
+class SimulationResult:
+    """Trajectories (one row per period), metrics and status of :func:`simulate`."""
+
+    times: Vector
+    states: Matrix
+    estimates: Matrix
+    measurements: Matrix
+    inputs: Matrix
+    fd_velocity: Matrix
+    filtered_velocity: Matrix
+    error_norms: Vector
+    gain: Matrix
+    dt: float
+    steps_run: int
+    status: str
+    """``"completed"`` or ``"diverged"``."""
+    diverged_step: Optional[int]
+    diverged_norm: Optional[float]
+    metrics: dict
+    warnings: list[str]
+
+def simulate(
+    sys: StateSpace,
+    poles: ArrayLike,
+    x0: ArrayLike,
+    steps: int,
+    *,
+    form: str = ...,
+    method: str = ...,
+    plant: Optional[StateSpace] = ...,
+    xhat0: Optional[ArrayLike] = ...,
+    u: Optional[ArrayLike] = ...,
+    counts_per_revolution: Optional[float] = ...,
+    noise_std: float = ...,
+    seed: int = ...,
+    delay: int = ...,
+) -> SimulationResult: ...
