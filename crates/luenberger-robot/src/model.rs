@@ -8,8 +8,8 @@
 //! `q_k = multiplier_k · q[coordinate_k] + offset_k` (multiplier 1, offset 0 for modelled joints).
 
 use crate::error::RobotError;
-use crate::spatial::{Inertia, Transform};
-use nalgebra::{Unit, Vector3, Vector6};
+use crate::spatial::{Inertia, InertiaParams, Transform};
+use nalgebra::{Matrix3, Matrix6, Unit, Vector3, Vector6};
 
 /// The kind of a 1-DoF joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -158,6 +158,65 @@ pub struct Model {
     pub(crate) locked: Vec<LockedJoint>,
     pub(crate) gravity: Vector3<f64>,
     pub(crate) has_followers: bool,
+    /// The joints in the local frames of the forward-dynamics recursion (one per tree joint;
+    /// derived from `joints`, rebuilt with [`local_joints`] whenever they change).
+    pub(crate) local: Vec<LocalJoint>,
+}
+
+/// A tree joint as the local-frame articulated-body algorithm uses it. Each body gets a frame
+/// whose z axis is its joint axis (the URDF body frame turned by a constant rotation `Q` with
+/// `Q e_z = axis`), so that the motion subspace is a unit vector: `e_z` angular for a rotational
+/// joint, `e_z` linear for a prismatic one, and `U = I_A S` is a column of `I_A`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct LocalJoint {
+    pub parent: Option<usize>,
+    /// Index of the subspace's nonzero entry in `[ω; v]`: 2 (rotational) or 5 (prismatic).
+    pub axis_index: usize,
+    /// Rotation of the joint frame (axis along z) at zero position in the parent's axis frame.
+    pub rotation: Matrix3<f64>,
+    /// Origin of the joint frame in the parent's axis frame.
+    pub translation: Vector3<f64>,
+    /// The body's inertia in its axis frame, as ten parameters and as the 6 × 6 matrix.
+    pub inertia: InertiaParams<f64>,
+    pub inertia6: Matrix6<f64>,
+}
+
+/// A rotation `Q` whose third column is the unit vector `a` (exactly the identity for `a = e_z`).
+fn axis_frame(a: &Vector3<f64>) -> Matrix3<f64> {
+    if a == &Vector3::z() {
+        return Matrix3::identity();
+    }
+    let t = if a[0].abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let u = (t - a * a.dot(&t)).normalize();
+    let w = a.cross(&u);
+    Matrix3::from_columns(&[u, w, *a])
+}
+
+/// The local-frame data of each tree joint (see [`LocalJoint`]).
+pub(crate) fn local_joints(joints: &[TreeJoint]) -> Vec<LocalJoint> {
+    let frames: Vec<Matrix3<f64>> = joints.iter().map(|j| axis_frame(&j.axis.into_inner())).collect();
+    joints
+        .iter()
+        .zip(&frames)
+        .map(|(j, q)| {
+            let qp = j.parent.and_then(|p| frames.get(p)).copied().unwrap_or_else(Matrix3::identity);
+            let qpt = qp.transpose();
+            let body = Inertia {
+                mass: j.inertia.mass,
+                com: q.transpose() * j.inertia.com,
+                inertia_com: q.transpose() * j.inertia.inertia_com * q,
+            };
+            let inertia = InertiaParams::from_inertia(&body);
+            LocalJoint {
+                parent: j.parent,
+                axis_index: if j.kind.is_rotational() { 2 } else { 5 },
+                rotation: qpt * j.placement.rotation * q,
+                translation: qpt * j.placement.translation,
+                inertia,
+                inertia6: inertia.matrix(),
+            }
+        })
+        .collect()
 }
 
 impl Model {

@@ -8,7 +8,6 @@
 //! output the measured joint positions.
 
 use crate::dynamics::aba::{aba, aba_in_place};
-use crate::dynamics::kinematics;
 use crate::model::Model;
 use crate::workspace::Workspace;
 use luenberger::{Error, Mismatch, Plant, Result};
@@ -157,7 +156,6 @@ impl RobotPlant {
             self.ws.vt[k] = j.multiplier * v[j.coordinate];
             self.ws.taut[k] = self.tau[j.coordinate];
         }
-        kinematics(&self.model, &mut self.ws);
         aba_in_place(&self.model, &mut self.ws).map_err(|e| Error::Plant(e.to_string()))?;
         for (k, j) in self.model.joints.iter().enumerate() {
             out[n + j.coordinate] = self.ws.at[k];
@@ -182,6 +180,7 @@ fn scaled(model: &Model, mismatch: &Mismatch) -> Model {
         j.inertia.mass *= s;
         j.inertia.inertia_com *= s;
     }
+    m.local = crate::model::local_joints(&m.joints);
     m
 }
 

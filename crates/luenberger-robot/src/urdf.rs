@@ -5,7 +5,8 @@
 
 use crate::error::{Result, RobotError};
 use crate::model::{
-    joint_motion, JointKind, JointProperties, LockReason, LockedJoint, MimicMode, Model, TreeJoint,
+    joint_motion, local_joints, JointKind, JointProperties, LockReason, LockedJoint, MimicMode, Model,
+    TreeJoint,
 };
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, SymmetricEigen, Unit, Vector3};
@@ -441,6 +442,7 @@ pub fn load_urdf(text: &str, options: &ModelOptions) -> Result<Model> {
             }
         }
     }
+    let local = local_joints(&joints);
     Ok(Model {
         name: robot.name.clone(),
         base_link: robot.links[root].name.clone(),
@@ -449,6 +451,7 @@ pub fn load_urdf(text: &str, options: &ModelOptions) -> Result<Model> {
         locked,
         gravity,
         has_followers,
+        local,
     })
 }
 

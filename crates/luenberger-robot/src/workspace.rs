@@ -5,9 +5,11 @@
 
 use crate::model::Model;
 use crate::spatial::{InertiaParams, Transform};
-use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 
-/// Scratch memory sized for one [`Model`]. All quantities are in the base (world) frame.
+/// Scratch memory sized for one [`Model`]. All quantities are in the base (world) frame, except
+/// those of the articulated-body algorithm (`x_*`, `art_*`, `u_vec`, `c_bias`, and `vel`/`acc`
+/// while it runs), which are in each body's axis frame.
 #[derive(Debug, Clone)]
 pub struct Workspace {
     pub(crate) ntree: usize,
@@ -35,7 +37,10 @@ pub struct Workspace {
     pub(crate) gamma: Vec<Vector6<f64>>,
     pub(crate) row_r: Vec<Vector6<f64>>,
     pub(crate) row_s: Vec<Vector6<f64>>,
-    // Articulated-body algorithm.
+    // Articulated-body algorithm: each joint's transform (rotation of the body's axis frame in
+    // its parent's, and its origin there).
+    pub(crate) x_rot: Vec<Matrix3<f64>>,
+    pub(crate) x_trans: Vec<Vector3<f64>>,
     pub(crate) art_inertia: Vec<Matrix6<f64>>,
     pub(crate) art_bias: Vec<Vector6<f64>>,
     pub(crate) u_vec: Vec<Vector6<f64>>,
@@ -88,6 +93,8 @@ impl Workspace {
             gamma: v6.clone(),
             row_r: v6.clone(),
             row_s: v6.clone(),
+            x_rot: vec![Matrix3::identity(); nt],
+            x_trans: vec![Vector3::zeros(); nt],
             art_inertia: m6,
             art_bias: v6.clone(),
             u_vec: v6.clone(),

@@ -1,5 +1,6 @@
 //! Articulated-body algorithm: forward dynamics `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))`
-//! in O(n) (Featherstone 2008, §7.3, world frame). Rigid-body terms only, as Pinocchio's `aba`.
+//! in O(n) (Featherstone 2008, §7.3), in each body's joint-axis frame (the other algorithms work
+//! in the world frame). Rigid-body terms only, as Pinocchio's `aba`.
 
 use super::crba::{crba_in_place, invert_mass_in_place};
 use super::rnea::rnea_in_place;
@@ -9,9 +10,9 @@ use super::{
 };
 use crate::error::{Result, RobotError};
 use crate::model::Model;
-use crate::spatial::{cross_force, cross_motion};
+use crate::spatial::{angular, cross_force, linear, skew, spatial};
 use crate::workspace::Workspace;
-use nalgebra::{DVector, Vector6};
+use nalgebra::{DVector, Matrix3, Matrix6, Vector3, Vector6};
 
 /// Forward dynamics: joint accelerations at `(q, v)` under joint forces `tau`.
 ///
@@ -40,8 +41,8 @@ pub fn aba(
     check_vector("tau", tau, n)?;
     expand_positions(model, q, &mut ws.qt);
     expand_rates(model, v, &mut ws.vt);
-    kinematics(model, ws);
     if model.has_followers {
+        kinematics(model, ws);
         ws.at.fill(0.0);
         rnea_in_place(model, ws, &base_acceleration(model));
         reduce_forces(model, &ws.taut, &mut ws.tmp);
@@ -57,51 +58,198 @@ pub fn aba(
     Ok(DVector::from_column_slice(&ws.at))
 }
 
-/// ABA on the tree from `ws.qt/vt/taut` with kinematics done (no mimic followers); writes the
-/// accelerations into `ws.at`.
+/// ABA on the tree from `ws.qt/vt/taut` (no mimic followers), in each body's axis frame
+/// (Featherstone 2008, Table 7.1; see [`crate::model::LocalJoint`]): writes the accelerations
+/// into `ws.at`. It needs no kinematics pass and never allocates: per joint one `sin_cos`, the
+/// body inertias are the model's constants, and `U = I_A S` is a column of `I_A`.
 pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
-    let nt = model.joints.len();
-    for (k, j) in model.joints.iter().enumerate() {
+    let nt = model.local.len();
+    // Pass 1, root to leaves: joint transforms, velocities, velocity-product accelerations `c`,
+    // rigid-body inertias and bias forces.
+    for (k, j) in model.local.iter().enumerate() {
+        let (q, qd) = (ws.qt[k], ws.vt[k]);
+        let r = &j.rotation;
+        let (rot, trans) = if j.axis_index == 2 {
+            let (s, c) = q.sin_cos();
+            let (c0, c1) = (r.column(0), r.column(1));
+            (
+                Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, r.column(2).into_owned()]),
+                j.translation,
+            )
+        } else {
+            (*r, j.translation + r.column(2) * q)
+        };
         let vp = match j.parent {
             Some(p) => ws.vel[p],
             None => Vector6::zeros(),
         };
-        let s = ws.s[k];
-        let vel = vp + s * ws.vt[k];
-        ws.c_bias[k] = cross_motion(&vp, &s) * ws.vt[k];
-        ws.art_inertia[k] = ws.inertia[k].matrix();
-        ws.art_bias[k] = cross_force(&vel, &ws.inertia[k].mul(&vel));
-        ws.vel[k] = vel;
+        let mut v = motion_to_child(&rot, &trans, &vp);
+        v[j.axis_index] += qd;
+        // c = v × S q̇ with S q̇ = q̇ e_z (angular or linear).
+        ws.c_bias[k] = if j.axis_index == 2 {
+            Vector6::new(v[1] * qd, -v[0] * qd, 0.0, v[4] * qd, -v[3] * qd, 0.0)
+        } else {
+            Vector6::new(0.0, 0.0, 0.0, v[1] * qd, -v[0] * qd, 0.0)
+        };
+        ws.art_inertia[k] = j.inertia6;
+        ws.art_bias[k] = cross_force(&v, &j.inertia.mul(&v));
+        ws.vel[k] = v;
+        ws.x_rot[k] = rot;
+        ws.x_trans[k] = trans;
     }
+    // Pass 2, leaves to root: articulated inertias and bias forces.
     for k in (0..nt).rev() {
-        let s = ws.s[k];
-        let u = ws.art_inertia[k] * s;
-        let d = s.dot(&u);
+        let j = &model.local[k];
+        let i = j.axis_index;
+        let u: Vector6<f64> = ws.art_inertia[k].column(i).into_owned();
+        let d = u[i];
         if d.is_nan() || d <= 0.0 || !d.is_finite() {
             return Err(RobotError::SingularInertia { joint: model.joints[k].name.clone(), pivot: d });
         }
         let dinv = 1.0 / d;
-        let us = ws.taut[k] - s.dot(&ws.art_bias[k]);
+        let us = ws.taut[k] - ws.art_bias[k][i];
         ws.u_vec[k] = u;
         ws.d_inv[k] = dinv;
         ws.u_scalar[k] = us;
-        if let Some(p) = model.joints[k].parent {
-            let ia = ws.art_inertia[k] - u * u.transpose() * dinv;
+        if let Some(p) = j.parent {
+            let ia = ws.art_inertia[k] - u * (u.transpose() * dinv);
             let pa = ws.art_bias[k] + ia * ws.c_bias[k] + u * (us * dinv);
-            ws.art_inertia[p] += ia;
-            ws.art_bias[p] += pa;
+            let (rot, trans) = (ws.x_rot[k], ws.x_trans[k]);
+            ws.art_inertia[p] += inertia_to_parent(&rot, &trans, &ia);
+            ws.art_bias[p] += force_to_parent(&rot, &trans, &pa);
         }
     }
+    // Pass 3, root to leaves: accelerations.
     let a0 = base_acceleration(model);
-    for (k, j) in model.joints.iter().enumerate() {
+    for (k, j) in model.local.iter().enumerate() {
         let ap = match j.parent {
             Some(p) => ws.acc[p],
             None => a0,
         };
-        let a = ap + ws.c_bias[k];
+        let mut a = motion_to_child(&ws.x_rot[k], &ws.x_trans[k], &ap) + ws.c_bias[k];
         let qdd = (ws.u_scalar[k] - ws.u_vec[k].dot(&a)) * ws.d_inv[k];
         ws.at[k] = qdd;
-        ws.acc[k] = a + ws.s[k] * qdd;
+        a[j.axis_index] += qdd;
+        ws.acc[k] = a;
     }
     Ok(())
+}
+
+/// A motion vector of the parent's frame in the child's, for the child frame at rotation `e` and
+/// origin `p` in the parent: `[eᵀ ω; eᵀ (v − p × ω)]`.
+#[inline]
+fn motion_to_child(e: &Matrix3<f64>, p: &Vector3<f64>, m: &Vector6<f64>) -> Vector6<f64> {
+    let (w, v) = (angular(m), linear(m));
+    spatial(&e.tr_mul(&w), &e.tr_mul(&(v - p.cross(&w))))
+}
+
+/// A force vector of the child's frame in the parent's: `[e n + p × e f; e f]`.
+#[inline]
+fn force_to_parent(e: &Matrix3<f64>, p: &Vector3<f64>, f: &Vector6<f64>) -> Vector6<f64> {
+    let fl = e * linear(f);
+    spatial(&(e * angular(f) + p.cross(&fl)), &fl)
+}
+
+/// A symmetric 6 × 6 inertia (articulated or rigid) of the child's frame in the parent's,
+/// `X* I X⁻¹`, by 3 × 3 blocks: with `I = [[A, B], [Bᵀ, C]]` rotated to `A', B', C'` and `P = [p]×`,
+/// the result is `[[A' + P B'ᵀ − B'' P, B''], [B''ᵀ, C']]` with `B'' = B' + P C'`.
+#[inline]
+fn inertia_to_parent(e: &Matrix3<f64>, p: &Vector3<f64>, m: &Matrix6<f64>) -> Matrix6<f64> {
+    let et = e.transpose();
+    let a1 = e * m.fixed_view::<3, 3>(0, 0) * et;
+    let b1 = e * m.fixed_view::<3, 3>(0, 3) * et;
+    let c1 = e * m.fixed_view::<3, 3>(3, 3) * et;
+    let px = skew(p);
+    let b2 = b1 + px * c1;
+    let a2 = a1 + px * b1.transpose() - b2 * px;
+    let mut out = Matrix6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a2);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b2.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c1);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::{Inertia, InertiaParams, Transform};
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn frame_changes_agree_with_the_spatial_transform() {
+        let x = Transform::from_xyz_rpy([0.3, -0.1, 0.25], [0.7, -0.4, 1.1]);
+        let (e, p) = (x.rotation, x.translation);
+        let m = Vector6::new(0.1, -0.7, 0.3, 1.2, 0.4, -0.9);
+        let f = Vector6::new(-0.5, 0.2, 0.8, 0.3, -1.1, 0.6);
+        // The child-frame motion maps back to the parent's one.
+        assert_relative_eq!(x.act_motion(&motion_to_child(&e, &p, &m)), m, epsilon = 1e-14);
+        assert_relative_eq!(force_to_parent(&e, &p, &f), x.act_force(&f), epsilon = 1e-14);
+        // An inertia moved to the parent gives the same momentum: I_p (X m) = X* (I m), for a
+        // rigid body and for an articulated inertia (any symmetric positive matrix).
+        let body = Inertia {
+            mass: 2.0,
+            com: Vector3::new(0.1, 0.05, -0.2),
+            inertia_com: Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.2, 0.0, 0.02, 0.0, 0.25),
+        };
+        let rigid = InertiaParams::from_inertia(&body).matrix();
+        assert_relative_eq!(
+            inertia_to_parent(&e, &p, &rigid),
+            InertiaParams::from_inertia(&body.transformed(&x)).matrix(),
+            epsilon = 1e-14
+        );
+        let g = Matrix6::from_fn(|i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
+        let art = g * g.transpose() + Matrix6::identity();
+        let lhs = inertia_to_parent(&e, &p, &art) * x.act_motion(&m);
+        assert_relative_eq!(lhs, x.act_force(&(art * m)), epsilon = 1e-13);
+    }
+
+    /// Tilted and negative axes, a prismatic joint and rotated joint and inertia frames: the
+    /// local-frame ABA against `M(q)⁻¹ (τ − b(q, q̇))` from CRBA and RNEA (world frame).
+    #[test]
+    fn local_frames_match_crba_and_rnea_on_mixed_joints() {
+        use crate::dynamics::{crba::crba, rnea::rnea};
+        use crate::urdf::{load_urdf, ModelOptions};
+        use nalgebra::DVector;
+        let inertial = |m: f64, xyz: &str, rpy: &str| {
+            format!(
+                r#"<inertial><origin xyz="{xyz}" rpy="{rpy}"/><mass value="{m}"/><inertia ixx="0.02" iyy="0.03"
+                   izz="0.015" ixy="0.001" ixz="-0.002" iyz="0.0015"/></inertial>"#
+            )
+        };
+        let urdf = format!(
+            r#"<robot name="mixed"><link name="base"/>
+              <link name="l1">{}</link><link name="l2">{}</link><link name="l3">{}</link><link name="l4">{}</link>
+              <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+                <origin xyz="0 0 0.3" rpy="0.1 -0.2 0.3"/><axis xyz="0.3 0.5 0.8"/>
+                <limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+              <joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/>
+                <origin xyz="0.2 0 -0.1" rpy="0 0.4 0"/><axis xyz="1 0 0"/>
+                <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+              <joint name="j3" type="continuous"><parent link="l2"/><child link="l3"/>
+                <origin xyz="0 0.1 0" rpy="-0.3 0 0.2"/><axis xyz="0 0 -1"/></joint>
+              <joint name="j4" type="prismatic"><parent link="l1"/><child link="l4"/>
+                <origin xyz="-0.1 0.05 0.2" rpy="0.5 0.2 -0.1"/><axis xyz="0 -0.6 0.8"/>
+                <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+            </robot>"#,
+            inertial(1.5, "0.1 0.02 -0.3", "0.2 0.1 -0.3"),
+            inertial(0.8, "0 -0.05 0.1", "-0.4 0 0.6"),
+            inertial(0.5, "0.05 0.05 0", "0 0 0"),
+            inertial(0.3, "0 0 0.1", "0.3 -0.2 0.1"),
+        );
+        let model = load_urdf(&urdf, &ModelOptions::default()).unwrap();
+        assert_eq!(model.dof(), 4);
+        let mut ws = Workspace::new(&model);
+        for k in 0..6 {
+            let t = k as f64;
+            let q = DVector::from_fn(4, |i, _| (0.7 * t + 1.3 * i as f64).sin());
+            let v = DVector::from_fn(4, |i, _| (0.4 * t - 0.9 * i as f64).cos() * 2.0);
+            let tau = DVector::from_fn(4, |i, _| (1.1 * t + 0.5 * i as f64).sin() * 3.0);
+            let qdd = aba(&model, &mut ws, &q, &v, &tau).unwrap();
+            let bias = rnea(&model, &mut ws, &q, &v, &DVector::zeros(4)).unwrap();
+            let mass = crba(&model, &mut ws, &q).unwrap();
+            let want = mass.lu().solve(&(tau - bias)).unwrap();
+            assert_relative_eq!(qdd, want, epsilon = 1e-11, max_relative = 1e-11);
+        }
+    }
 }

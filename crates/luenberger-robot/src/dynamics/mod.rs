@@ -1,8 +1,10 @@
 //! Joint-space rigid-body dynamics `M(q) q̈ + C(q, q̇) q̇ + g(q) = τ`, one algorithm per file
 //! (Featherstone 2008; Carpentier & Mansard 2018 for the derivatives).
 //!
-//! All algorithms work in the base (world) frame, which is what makes the analytic derivatives
-//! short. The public functions take the model's generalized coordinates (modelled joints) and
+//! The algorithms work in the base (world) frame, which is what makes the analytic derivatives
+//! short; the forward dynamics of [`aba`] (the simulation's hot path) works in each body's
+//! joint-axis frame, where the motion subspace is a unit vector and the body inertias are
+//! constants. The public functions take the model's generalized coordinates (modelled joints) and
 //! return owned results; the `*_in_place` internals fill a [`Workspace`] and never allocate.
 //!
 //! Gravity enters as a base acceleration `a₀ = −g` (Featherstone's trick), so RNEA's τ includes
