@@ -23,7 +23,7 @@
 //! with status 2 on it.
 
 use luenberger::discretize::{discretize, Method};
-use luenberger::{ContinuousStateSpace, DMatrix, DVector, DiscreteStateSpace, Model, StateOrder};
+use luenberger::{ContinuousStateSpace, DMatrix, DVector, DiscreteStateSpace, StateOrder, StateSpace};
 use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -610,12 +610,12 @@ impl DesignFile {
     /// # Errors
     /// A [`FileError`] naming the field for matrices of the wrong shape, non-finite numbers,
     /// mismatched joint lists, a singular `M0`, a bad sample time, …
-    pub fn model(&self) -> Result<Model, FileError> {
+    pub fn model(&self) -> Result<StateSpace, FileError> {
         match &self.model {
             ModelSpec::Matrices(m) => self.matrices_model(m),
-            ModelSpec::Joints(j) => self.joints_model(j).map(Model::Continuous),
-            ModelSpec::SecondOrder(s) => self.second_order_model(s).map(Model::Continuous),
-            ModelSpec::Urdf(u) => self.urdf_model(u).map(|l| Model::Continuous(l.system)),
+            ModelSpec::Joints(j) => self.joints_model(j).map(StateSpace::Continuous),
+            ModelSpec::SecondOrder(s) => self.second_order_model(s).map(StateSpace::Continuous),
+            ModelSpec::Urdf(u) => self.urdf_model(u).map(|l| StateSpace::Continuous(l.system)),
         }
     }
 
@@ -660,8 +660,8 @@ impl DesignFile {
         override_ts_method: Option<(f64, Method)>,
     ) -> Result<Option<DiscreteStateSpace>, FileError> {
         match self.model()? {
-            Model::Discrete(d) => Ok(Some(d)),
-            Model::Continuous(c) => {
+            StateSpace::Discrete(d) => Ok(Some(d)),
+            StateSpace::Continuous(c) => {
                 let settings = match override_ts_method {
                     Some(s) => Some(s),
                     None => self.discretization()?,
@@ -698,7 +698,7 @@ impl DesignFile {
         self.error("model", &key, e.to_string())
     }
 
-    fn matrices_model(&self, m: &MatricesSpec) -> Result<Model, FileError> {
+    fn matrices_model(&self, m: &MatricesSpec) -> Result<StateSpace, FileError> {
         let a = self.matrix("A", &m.a)?;
         let b = self.matrix("B", &m.b)?;
         let c = self.matrix("C", &m.c)?;
@@ -712,7 +712,9 @@ impl DesignFile {
                         "a continuous model has no sample time (set domain = \"discrete\")",
                     ));
                 }
-                ContinuousStateSpace::new(a, b, c, d).map(Model::Continuous).map_err(|e| self.model_error(e))
+                ContinuousStateSpace::new(a, b, c, d)
+                    .map(StateSpace::Continuous)
+                    .map_err(|e| self.model_error(e))
             }
             "discrete" => {
                 let ts = m.ts.ok_or_else(|| {
@@ -729,7 +731,9 @@ impl DesignFile {
                         ),
                     ));
                 }
-                DiscreteStateSpace::new(a, b, c, d, ts).map(Model::Discrete).map_err(|e| self.model_error(e))
+                DiscreteStateSpace::new(a, b, c, d, ts)
+                    .map(StateSpace::Discrete)
+                    .map_err(|e| self.model_error(e))
             }
             other => Err(self.error(
                 "model",

@@ -13,7 +13,9 @@
 //! A language whose toolchain is missing is skipped with a message, unless the environment
 //! variable `CI` is set: then it is a failure.
 
-use luenberger_runtime::{Form, InputLimits, LinearModel, Observer, ObserverController, OperatingPoint};
+use luenberger_runtime::{
+    InputLimits, LinearModel, Observer, ObserverController, ObserverForm, OperatingPoint,
+};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -99,7 +101,7 @@ fn runtime<const NX: usize, const NU: usize, const NY: usize>(s: &Spec, single: 
         y: vecn::<NY>(&s.y0),
         drift: vecn::<NX>(&s.drift),
     };
-    let form = if s.form == "predictor" { Form::Predictor } else { Form::Current };
+    let form = if s.form == "predictor" { ObserverForm::Predictor } else { ObserverForm::Current };
     let obs = Observer::<f64, NX, NU, NY>::try_new(form, &model, &arr::<NX, NY>(&s.gain), &op).unwrap();
     let t = if single { &s.selftest_f32 } else { &s.selftest_f64 };
     let finite = t.ys.len() - 1;

@@ -20,12 +20,12 @@
 //! sequence and the expected estimates) the user can run.
 //!
 //! ```
-//! use luenberger::{observer_gain, Complex, DiscreteStateSpace, Model, ObserverForm, PlaceOptions};
+//! use luenberger::{observer_gain, Complex, DiscreteStateSpace, StateSpace, ObserverForm, PlaceOptions};
 //! use luenberger_codegen::{generate, DeployOptions, Language, Names, Precision, Source};
 //! use nalgebra::dmatrix;
 //! let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.01; 0.0, 1.0], dmatrix![0.0; 0.01], dmatrix![1.0, 0.0], None, 0.01)?;
 //! let poles = [Complex::new(0.5, 0.0), Complex::new(0.6, 0.0)];
-//! let design = observer_gain(&Model::Discrete(sys), &poles, ObserverForm::Predictor, &PlaceOptions::default())?;
+//! let design = observer_gain(&StateSpace::Discrete(sys), &poles, ObserverForm::Predictor, &PlaceOptions::default())?;
 //! let spec = luenberger_codegen::build(Names::new("axis").unwrap(), Source::new("example", ""), &design, None,
 //!     &DeployOptions::default()).unwrap();
 //! let files = generate(&spec, Language::C, Precision::F64).unwrap();
@@ -44,10 +44,12 @@ mod write;
 
 pub use error::CodegenError;
 pub use literal::literal;
+/// The observer equations of a generated target: the design library's own enum.
+pub use luenberger::ObserverForm;
 pub use names::{Names, MAX_NAME_LEN};
 pub use render::{generate, GeneratedFile};
 pub use spec::{
-    build, sequence, ControllerSpec, DeployOptions, Faults, Form, Header, SelfTest, Source, Spec, MAX_STATES,
+    build, sequence, ControllerSpec, DeployOptions, Faults, Header, SelfTest, Source, Spec, MAX_STATES,
     PINV_RELATIVE_CUTOFF, SELFTEST_STEPS, SELFTEST_TOLERANCE_F32, SELFTEST_TOLERANCE_F64,
 };
 pub use write::write_all;

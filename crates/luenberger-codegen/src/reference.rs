@@ -2,7 +2,8 @@
 //! order, and the fault policy. It computes the expected values of each generated self-test, and
 //! the tests check it against `luenberger-runtime` bit for bit on finite data.
 
-use crate::spec::{Form, Spec};
+use crate::spec::Spec;
+use luenberger::ObserverForm;
 use luenberger_runtime::Scalar;
 
 /// The status of one step (the fault policy's item 7), with the code every target uses.
@@ -69,7 +70,7 @@ fn vecf<T: Scalar>(v: &[f64]) -> Vec<T> {
 /// generated code steps it.
 #[derive(Debug, Clone)]
 pub struct Reference<T> {
-    form: Form,
+    form: ObserverForm,
     a: Mat<T>,
     b: Mat<T>,
     c: Mat<T>,
@@ -281,13 +282,13 @@ impl<T: Scalar> Reference<T> {
         let yd = Self::sub(y, &self.y0);
         let ud = Self::sub(u, &self.u0);
         let out = match self.form {
-            Form::Predictor => {
+            ObserverForm::Predictor => {
                 let x = self.xhat.clone();
                 let s = self.check(y, &yd, &x, &ud);
                 let next = if s == Status::Accepted { self.fused(&yd, &ud) } else { self.propagate(&x, &ud) };
                 self.commit(next, s)
             }
-            Form::Current => {
+            ObserverForm::Current => {
                 let xbar = if self.posterior {
                     self.propagate(&self.xhat, &self.u_applied)
                 } else {
@@ -316,14 +317,14 @@ impl<T: Scalar> Reference<T> {
         let x = self.xhat.clone();
         let s = self.check(y, &yd, &x, &ud);
         match self.form {
-            Form::Predictor => {
+            ObserverForm::Predictor => {
                 self.pending = s == Status::Accepted;
                 if self.pending {
                     self.y_pending = yd;
                 }
                 s
             }
-            Form::Current => {
+            ObserverForm::Current => {
                 let out = if s == Status::Accepted {
                     let next = self.correction(&x, &yd, &ud);
                     self.commit(next, s)
@@ -343,7 +344,7 @@ impl<T: Scalar> Reference<T> {
             return Status::NonFiniteInput;
         }
         let ud = Self::sub(u, &self.u0);
-        let next = if self.form == Form::Predictor && self.pending {
+        let next = if self.form == ObserverForm::Predictor && self.pending {
             let yd = self.y_pending.clone();
             self.fused(&yd, &ud)
         } else {

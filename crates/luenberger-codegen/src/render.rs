@@ -2,8 +2,9 @@
 
 use crate::error::CodegenError;
 use crate::literal::literal;
-use crate::spec::{Form, SelfTest, Spec};
+use crate::spec::{SelfTest, Spec};
 use crate::{Language, Precision};
+use luenberger::ObserverForm;
 use minijinja::{Environment, UndefinedBehavior};
 use serde_json::{json, Value};
 
@@ -56,8 +57,8 @@ fn poles(p: &[String]) -> String {
 fn header(spec: &Spec, lang: Language, precision: Precision) -> Vec<String> {
     let h = &spec.header;
     let (gain, dynamics) = match spec.form {
-        Form::Predictor => ("L", "Ad - L C"),
-        Form::Current => ("M", "(I - M C) Ad"),
+        ObserverForm::Predictor => ("L", "Ad - L C"),
+        ObserverForm::Current => ("M", "(I - M C) Ad"),
     };
     let short =
         |v: &[f64]| format!("[{}]", v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", "));
@@ -158,7 +159,7 @@ fn context(spec: &Spec, lang: Language, precision: Precision) -> Value {
     json!({
         "names": spec.names,
         "nx": spec.nx, "nu": spec.nu, "ny": spec.ny,
-        "predictor": spec.form == Form::Predictor,
+        "predictor": spec.form == ObserverForm::Predictor,
         "single": single,
         "c_real": c_real,
         "java_real": java_real,
@@ -175,7 +176,7 @@ fn context(spec: &Spec, lang: Language, precision: Precision) -> Value {
         "test": selftest_context(test, lang, single),
         "zero": literal(0.0, lang, lit_single),
         "ts": literal(spec.header.ts, lang, false),
-        "form_name": match spec.form { Form::Predictor => "Predictor", Form::Current => "Current" },
+        "form_name": match spec.form { ObserverForm::Predictor => "Predictor", ObserverForm::Current => "Current" },
     })
 }
 

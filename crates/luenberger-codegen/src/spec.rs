@@ -5,7 +5,7 @@
 use crate::error::CodegenError;
 use crate::names::Names;
 use crate::reference::{Reference, Status};
-use luenberger::{DMatrix, Model, ObserverDesign, ObserverForm, StateFeedbackDesign};
+use luenberger::{DMatrix, ObserverDesign, ObserverForm, StateFeedbackDesign, StateSpace};
 use luenberger_runtime::Scalar;
 use serde::Serialize;
 
@@ -20,17 +20,6 @@ pub const PINV_RELATIVE_CUTOFF: f64 = 1e-12;
 
 /// Finite steps of the self-test sequence (kept short: Mathics3 runs every target's self-test).
 pub const SELFTEST_STEPS: usize = 12;
-
-/// The observer equations (mirrors `luenberger::ObserverForm`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Form {
-    /// `x̂[k+1] = Ad x̂[k] + Bd u[k] + L (y[k] − C x̂[k] − D u[k])`, error dynamics `Ad − L C`.
-    Predictor,
-    /// `x̄ = Ad x̂[k−1] + Bd u[k−1]`, `x̂[k] = x̄ + M (y[k] − C x̄ − D u[k])`, error dynamics
-    /// `(I − M C) Ad`.
-    Current,
-}
 
 /// Where the design came from, for the header comment.
 #[derive(Debug, Clone, Serialize)]
@@ -155,7 +144,7 @@ pub struct Spec {
     /// Outputs.
     pub ny: usize,
     /// Observer form.
-    pub form: Form,
+    pub form: ObserverForm,
     /// Ad (row-major).
     pub a: Vec<Vec<f64>>,
     /// Bd.
@@ -242,7 +231,7 @@ pub fn build(
     controller: Option<&StateFeedbackDesign>,
     options: &DeployOptions,
 ) -> Result<Spec, CodegenError> {
-    let Model::Discrete(sys) = &observer.model else {
+    let StateSpace::Discrete(sys) = &observer.model else {
         return Err(CodegenError::Unsupported {
             what: "observer model",
             reason: "generated code runs discrete-time models; add a [discretize] section".into(),
@@ -270,10 +259,7 @@ pub fn build(
             reason: format!("must be a finite {nx}x{ny} matrix, got {}x{}", gain.nrows(), gain.ncols()),
         });
     }
-    let form = match observer.form {
-        ObserverForm::Predictor => Form::Predictor,
-        ObserverForm::Current => Form::Current,
-    };
+    let form = observer.form;
     let (a, b, c, d) = (sys.a(), sys.b(), sys.c(), sys.d());
     // The runtime's construction order: lc = Σ_k gain[i][k] c[k][j] from 0, then a − lc / δ − lc.
     let mut f = vec![vec![0.0; nx]; nx];
@@ -285,8 +271,8 @@ pub fn build(
                 lc += gain[(i, k)] * c[(k, j)];
             }
             f[i][j] = match form {
-                Form::Predictor => a[(i, j)] - lc,
-                Form::Current => (if i == j { 1.0 } else { 0.0 }) - lc,
+                ObserverForm::Predictor => a[(i, j)] - lc,
+                ObserverForm::Current => (if i == j { 1.0 } else { 0.0 }) - lc,
             };
         }
         for j in 0..nu {
@@ -295,8 +281,8 @@ pub fn build(
                 ld += gain[(i, k)] * d[(k, j)];
             }
             g[i][j] = match form {
-                Form::Predictor => b[(i, j)] - ld,
-                Form::Current => ld,
+                ObserverForm::Predictor => b[(i, j)] - ld,
+                ObserverForm::Current => ld,
             };
         }
     }
@@ -326,7 +312,7 @@ pub fn build(
             None
         }
         Some(fb) => {
-            let same = matches!(&fb.model, Model::Discrete(s) if s.states() == nx && s.inputs() == nu
+            let same = matches!(&fb.model, StateSpace::Discrete(s) if s.states() == nx && s.inputs() == nu
                 && (s.ts() - sys.ts()).abs() <= 1e-12 * sys.ts());
             if !same
                 || fb.gain.nrows() != nu

@@ -4,7 +4,7 @@
 //! every optional block of every template.
 
 use luenberger::{
-    observer_gain, state_feedback, Complex, DiscreteStateSpace, Model, ObserverForm, PlaceOptions,
+    observer_gain, state_feedback, Complex, DiscreteStateSpace, ObserverForm, PlaceOptions, StateSpace,
 };
 use luenberger_codegen::{build, generate, DeployOptions, Language, Names, Precision, Source, Spec};
 use nalgebra::dmatrix;
@@ -18,7 +18,7 @@ fn spec(form: ObserverForm) -> Spec {
         0.01,
     )
     .unwrap();
-    let model = Model::Discrete(sys);
+    let model = StateSpace::Discrete(sys);
     let o = PlaceOptions::default();
     let obs = observer_gain(&model, &[Complex::new(0.5, 0.0), Complex::new(0.6, 0.0)], form, &o).unwrap();
     let ctl = state_feedback(&model, &[Complex::new(0.9, 0.05), Complex::new(0.9, -0.05)], &o).unwrap();

@@ -8,7 +8,7 @@ use crate::{err, LuenbergerError};
 use luenberger::design::{PartialPlacement, PlaceOptions};
 use luenberger::reduced_order_observer;
 use luenberger::{
-    Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Model, ObserverForm, TimeDomain,
+    Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, ObserverForm, StateSpace, TimeDomain,
 };
 use numpy::{Complex64, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -89,13 +89,13 @@ fn design_model(
     b: Option<DMatrix<f64>>,
     c: Option<DMatrix<f64>>,
     dt: Option<f64>,
-) -> luenberger::Result<Model> {
+) -> luenberger::Result<StateSpace> {
     let n = a.nrows();
     let b = b.unwrap_or_else(|| DMatrix::zeros(n, 1));
     let c = c.unwrap_or_else(|| DMatrix::zeros(1, a.ncols()));
     Ok(match dt {
-        None => Model::Continuous(ContinuousStateSpace::new(a, b, c, None)?),
-        Some(ts) => Model::Discrete(DiscreteStateSpace::new(a, b, c, None, ts)?),
+        None => StateSpace::Continuous(ContinuousStateSpace::new(a, b, c, None)?),
+        Some(ts) => StateSpace::Discrete(DiscreteStateSpace::new(a, b, c, None, ts)?),
     })
 }
 

@@ -82,8 +82,8 @@ impl RuntimeObserver {
         luenberger::validate::dims("L", &l, Some(nx), Some(ny), "states x outputs").map_err(err)?;
         luenberger::validate::finite("L", &l).map_err(err)?;
         let form = match form.parse::<luenberger::ObserverForm>().map_err(err)? {
-            luenberger::ObserverForm::Predictor => luenberger_runtime::Form::Predictor,
-            luenberger::ObserverForm::Current => luenberger_runtime::Form::Current,
+            luenberger::ObserverForm::Predictor => luenberger_runtime::ObserverForm::Predictor,
+            luenberger::ObserverForm::Current => luenberger_runtime::ObserverForm::Current,
         };
         let vec_or_zero = |v: Option<PyReadonlyArray1<'_, f64>>, n: usize| -> Vec<f64> {
             v.map_or_else(|| vec![0.0; n], |v| v.as_array().to_vec())

@@ -5,7 +5,7 @@
 
 use luenberger::DMatrix;
 use luenberger_runtime::{
-    DynModel, DynOperatingPoint, Form, LinearModel, Observer, OperatingPoint, RuntimeError,
+    DynModel, DynOperatingPoint, LinearModel, Observer, ObserverForm, OperatingPoint, RuntimeError,
 };
 
 /// Object-safe face of `Observer<f64, NX, NU, NY>` over slices (lengths checked by the caller).
@@ -87,7 +87,7 @@ pub fn build_dyn(p: &Parts<'_>) -> Result<Box<dyn StepObserver>, RuntimeError> {
 
 /// Everything needed to build an observer, already validated by the design crate's types.
 pub struct Parts<'a> {
-    pub form: Form,
+    pub form: ObserverForm,
     pub a: &'a DMatrix<f64>,
     pub b: &'a DMatrix<f64>,
     pub c: &'a DMatrix<f64>,

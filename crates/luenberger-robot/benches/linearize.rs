@@ -5,7 +5,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use luenberger::discretize::{discretize, Method};
-use luenberger::{observer_gain, Complex, Model as LModel, ObserverForm, PlaceOptions};
+use luenberger::{observer_gain, Complex, ObserverForm, PlaceOptions, StateSpace};
 use luenberger_robot::dynamics::derivatives::aba_derivatives;
 use luenberger_robot::{linearize, load_urdf, Damping, LinearizeOptions, ModelOptions, Workspace};
 use nalgebra::{DMatrix, DVector};
@@ -64,7 +64,7 @@ fn bench(c: &mut Criterion) {
     let pipeline = |ws: &mut Workspace| {
         let lin = linearize(&model, ws, black_box(&q), &LinearizeOptions::default()).expect("linearizes");
         let d = discretize(&lin.system, ts, Method::Zoh).expect("discretizes");
-        observer_gain(&LModel::Discrete(d), &poles, ObserverForm::Predictor, &PlaceOptions::default())
+        observer_gain(&StateSpace::Discrete(d), &poles, ObserverForm::Predictor, &PlaceOptions::default())
             .expect("places")
     };
     let check = pipeline(&mut ws);
@@ -75,7 +75,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("panda/discretize_zoh_only", |b| {
         b.iter(|| discretize(black_box(&lin.system), ts, Method::Zoh).expect("discretizes"))
     });
-    let disc = LModel::Discrete(discretize(&lin.system, ts, Method::Zoh).expect("discretizes"));
+    let disc = StateSpace::Discrete(discretize(&lin.system, ts, Method::Zoh).expect("discretizes"));
     c.bench_function("panda/observer_gain_only", |b| {
         b.iter(|| {
             observer_gain(black_box(&disc), &poles, ObserverForm::Predictor, &PlaceOptions::default())

@@ -7,8 +7,8 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use luenberger::discretize::{discretize, Method};
 use luenberger::{
-    observer_gain, simulate_plant, state_feedback, Complex, Mismatch, Model as LModel, ObserverForm,
-    PlaceOptions, SimulationOptions,
+    observer_gain, simulate_plant, state_feedback, Complex, Mismatch, ObserverForm, PlaceOptions,
+    SimulationOptions, StateSpace,
 };
 use luenberger_robot::{linearize, load_urdf_file, LinearizeOptions, ModelOptions, RobotPlant, Workspace};
 use nalgebra::DVector;
@@ -27,7 +27,7 @@ fn bench(c: &mut Criterion) {
     let mut ws = Workspace::new(&model);
     let lin =
         linearize(&model, &mut ws, &DVector::from_column_slice(&q0), &LinearizeOptions::default()).unwrap();
-    let disc = LModel::Discrete(discretize(&lin.system, TS, Method::Zoh).unwrap());
+    let disc = StateSpace::Discrete(discretize(&lin.system, TS, Method::Zoh).unwrap());
     let z = |s: f64| Complex::new((s * TS).exp(), 0.0);
     let obs_poles: Vec<Complex<f64>> = (0..14).map(|i| z(-50.0 - 5.0 * i as f64)).collect();
     let ctl_poles: Vec<Complex<f64>> = (0..14).map(|i| z(-10.0 - i as f64)).collect();

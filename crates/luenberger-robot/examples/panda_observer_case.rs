@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(&out, serde_json::to_string(&case)?)?;
     // The same design through `observer_gain`, timed (median of 201) for comparison with
     // `place_cases` on the written file.
-    let model = luenberger::Model::Discrete(d);
+    let model = luenberger::StateSpace::Discrete(d);
     let cpoles: Vec<luenberger::Complex<f64>> =
         poles.iter().map(|p| luenberger::Complex::new(p[0], p[1])).collect();
     let mut times = Vec::new();
@@ -72,7 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for _ in 0..2001 {
         let t0 = std::time::Instant::now();
         let lin = linearize(&model_urdf, &mut ws, &q, &LinearizeOptions::default())?;
-        let d = luenberger::Model::Discrete(discretize(&lin.system, 1e-3, Method::Zoh)?);
+        let d = luenberger::StateSpace::Discrete(discretize(&lin.system, 1e-3, Method::Zoh)?);
         let r = luenberger::observer_gain(
             &d,
             &cpoles,

@@ -7,8 +7,8 @@
 
 use luenberger::discretize::{discretize, Method};
 use luenberger::{
-    observer_gain, simulate_plant, state_feedback, Complex, Mismatch, Model as LModel, ObserverForm,
-    PlaceOptions, SimulationOptions,
+    observer_gain, simulate_plant, state_feedback, Complex, Mismatch, ObserverForm, PlaceOptions,
+    SimulationOptions, StateSpace,
 };
 use luenberger_robot::{linearize, load_urdf_file, LinearizeOptions, ModelOptions, RobotPlant, Workspace};
 use nalgebra::{DMatrix, DVector};
@@ -40,7 +40,7 @@ fn main() {
     let lin = linearize(&model, &mut ws, &DVector::from_column_slice(&q0), &LinearizeOptions::default())
         .expect("the ready pose linearizes");
     let sys = discretize(&lin.system, TS, Method::Zoh).expect("ZOH");
-    let disc = LModel::Discrete(sys.clone());
+    let disc = StateSpace::Discrete(sys.clone());
     let z = |s: f64| Complex::new((s * TS).exp(), 0.0);
     let obs_poles: Vec<Complex<f64>> = (0..14).map(|i| z(-50.0 - 5.0 * i as f64)).collect();
     let ctl_poles: Vec<Complex<f64>> = (0..14).map(|i| z(-10.0 - i as f64)).collect();

@@ -7,9 +7,9 @@ mod common;
 
 use luenberger::discretize::{discretize, Method};
 use luenberger::{
-    mismatch_sweep, observer_gain, simulate_plant, state_feedback, Complex, Encoder, Mismatch, Model,
+    mismatch_sweep, observer_gain, simulate_plant, state_feedback, Complex, Encoder, Mismatch,
     ObserverDesign, ObserverForm, PlaceOptions, RunStatus, SimulationOptions, SimulationReport,
-    StateFeedbackDesign,
+    StateFeedbackDesign, StateSpace,
 };
 use luenberger_robot::{linearize, LinearizeOptions, RobotPlant, Workspace};
 use nalgebra::DVector;
@@ -39,7 +39,7 @@ fn setup() -> Setup {
     let q0 = DVector::from_column_slice(&Q0);
     let lin = linearize(&model, &mut ws, &q0, &LinearizeOptions::default()).unwrap();
     assert!(lin.equilibrium);
-    let disc = Model::Discrete(discretize(&lin.system, TS, Method::Zoh).unwrap());
+    let disc = StateSpace::Discrete(discretize(&lin.system, TS, Method::Zoh).unwrap());
     let o = PlaceOptions::default();
     let observer = observer_gain(&disc, &z_poles(&OBSERVER_POLES), ObserverForm::Predictor, &o).unwrap();
     let controller = state_feedback(&disc, &z_poles(&CONTROLLER_POLES), &o).unwrap();

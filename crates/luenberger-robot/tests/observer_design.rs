@@ -13,7 +13,7 @@
 mod common;
 
 use common::observer_cases::{extended_cases, observer_cases, ObserverCase};
-use luenberger::{observer_gain, place, Complex, Model, ObserverForm, PlaceOptions};
+use luenberger::{observer_gain, place, Complex, ObserverForm, PlaceOptions, StateSpace};
 use serde_json::Value;
 use std::collections::BTreeMap;
 
@@ -64,7 +64,7 @@ fn robot_observer_gains_match_or_beat_scipy_yt() {
         let n = case.model.a().nrows();
         assert_eq!(ex["n"].as_u64().unwrap() as usize, n);
         let design = observer_gain(
-            &Model::Discrete(case.model.clone()),
+            &StateSpace::Discrete(case.model.clone()),
             &case.poles,
             ObserverForm::Predictor,
             &PlaceOptions::default(),

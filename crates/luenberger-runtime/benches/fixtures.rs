@@ -4,7 +4,7 @@
 //! never goes subnormal.
 #![allow(dead_code)]
 
-use luenberger_runtime::{Form, LinearModel, Observer, OperatingPoint};
+use luenberger_runtime::{LinearModel, Observer, ObserverForm, OperatingPoint};
 
 /// An entry in [−1, 1] from a small integer hash: identical in Rust and C++.
 pub fn entry(seed: usize, i: usize, j: usize) -> f64 {
@@ -36,7 +36,7 @@ pub fn system<const NX: usize, const NU: usize, const NY: usize>(
 
 pub fn observer<const NX: usize, const NU: usize, const NY: usize>() -> Observer<f64, NX, NU, NY> {
     let (m, l, op) = system::<NX, NU, NY>();
-    match Observer::<f64, NX, NU, NY>::try_new(Form::Predictor, &m, &l, &op) {
+    match Observer::<f64, NX, NU, NY>::try_new(ObserverForm::Predictor, &m, &l, &op) {
         Ok(o) => o,
         Err(e) => panic!("benchmark system invalid: {e}"),
     }

@@ -9,7 +9,7 @@ use crate::controller::{InputLimits, ObserverController};
 
 use crate::error::RuntimeError;
 use crate::fault::Health;
-use crate::observer::{Form, LinearModel, Observer, OperatingPoint};
+use crate::observer::{LinearModel, Observer, ObserverForm, OperatingPoint};
 use crate::reduced::ReducedObserver;
 
 /// Returns early with `RuntimeError::NonFinite` at the first bad entry of a matrix.
@@ -79,7 +79,7 @@ macro_rules! constructors {
 
         impl<const NX: usize, const NU: usize, const NY: usize> Observer<$t, NX, NU, NY> {
             /// Builds an observer from a discrete model (deviation coordinates), its gain (`L` for
-            /// [`Form::Predictor`], `M` for [`Form::Current`], NX x NY, row-major) and the operating
+            /// [`ObserverForm::Predictor`], `M` for [`ObserverForm::Current`], NX x NY, row-major) and the operating
             /// point. The estimate starts at `x0` (zero deviation).
             ///
             /// Sizes are checked by the types; values are checked here. `C` and `D` are only needed
@@ -91,9 +91,9 @@ macro_rules! constructors {
             /// # Examples
             /// A `const` observer, as generated code writes it (scalar system, `Ad = 1`, `L = 0.5`):
             /// ```
-            /// use luenberger_runtime::{Form, LinearModel, Observer, OperatingPoint};
+            /// use luenberger_runtime::{ObserverForm, LinearModel, Observer, OperatingPoint};
             /// const OBS: Observer<f64, 1, 1, 1> = match Observer::<f64, 1, 1, 1>::try_new(
-            ///     Form::Predictor,
+            ///     ObserverForm::Predictor,
             ///     &LinearModel { a: [[1.0]], b: [[0.1]], c: [[1.0]], d: [[0.0]] },
             ///     &[[0.5]],
             ///     &OperatingPoint::origin(),
@@ -106,7 +106,7 @@ macro_rules! constructors {
             /// assert_eq!(obs.estimate(), [1.0]); // 1·0 + 0.1·0 + 0.5·(2 − 0)
             /// ```
             pub const fn try_new(
-                form: Form,
+                form: ObserverForm,
                 model: &LinearModel<$t, NX, NU, NY>,
                 gain: &[[$t; NY]; NX],
                 op: &OperatingPoint<$t, NX, NU, NY>,
@@ -138,8 +138,8 @@ macro_rules! constructors {
                             k += 1;
                         }
                         f[j][i] = match form {
-                            Form::Predictor => a[i][j] - lc,
-                            Form::Current => (if i == j { 1.0 } else { 0.0 }) - lc,
+                            ObserverForm::Predictor => a[i][j] - lc,
+                            ObserverForm::Current => (if i == j { 1.0 } else { 0.0 }) - lc,
                         };
                         j += 1;
                     }
@@ -152,8 +152,8 @@ macro_rules! constructors {
                             k += 1;
                         }
                         g[j][i] = match form {
-                            Form::Predictor => b[i][j] - ld,
-                            Form::Current => ld,
+                            ObserverForm::Predictor => b[i][j] - ld,
+                            ObserverForm::Current => ld,
                         };
                         j += 1;
                     }
@@ -200,7 +200,7 @@ macro_rules! constructors {
             /// ```
             /// use luenberger_runtime::*;
             /// let model = LinearModel { a: [[1.0, 0.1], [0.0, 1.0]], b: [[0.0], [0.1]], c: [[1.0, 0.0]], d: [[0.0]] };
-            /// let obs = Observer::<f64, 2, 1, 1>::try_new(Form::Predictor, &model, &[[0.5], [2.0]], &OperatingPoint::origin())?;
+            /// let obs = Observer::<f64, 2, 1, 1>::try_new(ObserverForm::Predictor, &model, &[[0.5], [2.0]], &OperatingPoint::origin())?;
             /// let mut obs = obs.with_reinit(&[[1.0], [0.0]])?;
             /// assert_eq!(obs.reinitialize(&[0.25]), StepStatus::Accepted);
             /// assert_eq!(obs.estimate(), [0.25, 0.0]);
@@ -226,7 +226,7 @@ macro_rules! constructors {
             /// ```
             /// use luenberger_runtime::*;
             /// let obs = Observer::<f64, 1, 1, 1>::try_new(
-            ///     Form::Predictor,
+            ///     ObserverForm::Predictor,
             ///     &LinearModel { a: [[1.0]], b: [[0.1]], c: [[1.0]], d: [[0.0]] },
             ///     &[[0.5]],
             ///     &OperatingPoint::origin(),

@@ -15,7 +15,7 @@ use alloc::vec::Vec;
 use crate::error::RuntimeError;
 use crate::fault::{Fault, Health, StepStatus};
 use crate::kernels::add_into;
-use crate::observer::{check_gate, check_range, Form};
+use crate::observer::{check_gate, check_range, ObserverForm};
 use crate::scalar::Scalar;
 use crate::step::{self, Mats, Scratch, State};
 
@@ -154,7 +154,7 @@ impl<T: Scalar> Work<T> {
 ///
 /// # Examples
 /// ```
-/// use luenberger_runtime::{DynModel, DynObserver, Form, StepStatus};
+/// use luenberger_runtime::{DynModel, DynObserver, ObserverForm, StepStatus};
 /// // Drake's LuenbergerObserver test data (row-major).
 /// let model = DynModel {
 ///     nx: 3, nu: 1, ny: 2,
@@ -164,7 +164,7 @@ impl<T: Scalar> Work<T> {
 ///     d: &[22.0, 23.0],
 /// };
 /// let l = [24.0, 25.0, 26.0, 27.0, 28.0, 29.0];
-/// let mut obs = DynObserver::<f64>::try_new(Form::Predictor, &model, &l, None)?;
+/// let mut obs = DynObserver::<f64>::try_new(ObserverForm::Predictor, &model, &l, None)?;
 /// obs.reset(&[1.0, 2.0, 3.0]);
 /// assert_eq!(obs.update(&[5.0, 6.0], &[4.0]), StepStatus::Accepted);
 /// assert_eq!(obs.estimate(), &[-9634.0, -10402.0, -11170.0]);
@@ -177,7 +177,7 @@ pub struct DynObserver<T> {
     nx: usize,
     nu: usize,
     ny: usize,
-    form: Form,
+    form: ObserverForm,
     /// Column-major matrices, as in the fixed-size type.
     a: Vec<T>,
     b: Vec<T>,
@@ -206,7 +206,7 @@ pub struct DynObserver<T> {
 
 impl<T: Scalar> DynObserver<T> {
     /// Builds an observer from a discrete model (deviation coordinates), its gain (`L` for
-    /// [`Form::Predictor`], `M` for [`Form::Current`], nx x ny, row-major) and the operating point
+    /// [`ObserverForm::Predictor`], `M` for [`ObserverForm::Current`], nx x ny, row-major) and the operating point
     /// (`None`: the origin). The estimate starts at `x0`. Products `Ad − L C`, `Bd − L D` (or
     /// `I − M C`, `M D`) are formed here in `T`, in the same order as the fixed-size constructor.
     ///
@@ -215,7 +215,7 @@ impl<T: Scalar> DynObserver<T> {
     /// not match the sizes; [`RuntimeError::NonFinite`] naming the first NaN or infinite entry;
     /// [`RuntimeError::Allocation`] when the storage cannot be allocated.
     pub fn try_new(
-        form: Form,
+        form: ObserverForm,
         model: &DynModel<'_, T>,
         gain: &[T],
         op: Option<&DynOperatingPoint<'_, T>>,
@@ -256,8 +256,8 @@ impl<T: Scalar> DynObserver<T> {
                     lc = lc + gain[i * ny + k] * c[k * nx + j];
                 }
                 f[j * nx + i] = match form {
-                    Form::Predictor => a[i * nx + j] - lc,
-                    Form::Current => (if i == j { T::ONE } else { T::ZERO }) - lc,
+                    ObserverForm::Predictor => a[i * nx + j] - lc,
+                    ObserverForm::Current => (if i == j { T::ONE } else { T::ZERO }) - lc,
                 };
             }
             for j in 0..nu {
@@ -266,8 +266,8 @@ impl<T: Scalar> DynObserver<T> {
                     ld = ld + gain[i * ny + k] * d[k * nu + j];
                 }
                 g[j * nx + i] = match form {
-                    Form::Predictor => b[i * nu + j] - ld,
-                    Form::Current => ld,
+                    ObserverForm::Predictor => b[i * nu + j] - ld,
+                    ObserverForm::Current => ld,
                 };
             }
         }
@@ -391,7 +391,7 @@ impl<T: Scalar> DynObserver<T> {
     #[inline]
     pub fn predict(&mut self, u: &[T]) -> StepStatus {
         if u.len() != self.nu {
-            let pending = self.form == Form::Predictor && self.pending;
+            let pending = self.form == ObserverForm::Predictor && self.pending;
             self.pending = false;
             return self.shape_fault(pending);
         }
@@ -511,7 +511,7 @@ impl<T: Scalar> DynObserver<T> {
     }
 
     /// The form this observer runs.
-    pub fn form(&self) -> Form {
+    pub fn form(&self) -> ObserverForm {
         self.form
     }
 
@@ -599,7 +599,7 @@ impl<T> DynControlOutput<'_, T> {
 /// ```
 /// use luenberger_runtime::*;
 /// let model = DynModel { nx: 1, nu: 1, ny: 1, a: &[1.0], b: &[0.1], c: &[1.0], d: &[0.0] };
-/// let obs = DynObserver::<f64>::try_new(Form::Predictor, &model, &[0.5], None)?;
+/// let obs = DynObserver::<f64>::try_new(ObserverForm::Predictor, &model, &[0.5], None)?;
 /// let limits = DynInputLimits { lower: &[-1.0], upper: &[1.0] };
 /// let mut ctl = DynObserverController::try_new(obs, &[4.0], Some(&limits))?;
 /// let first = ctl.step(&[0.0]); // estimate 0: no command

@@ -49,7 +49,7 @@
 //! comparisons, and the new estimate is formed in scratch and committed when finite.
 //!
 //! ```
-//! use luenberger_runtime::{Form, LinearModel, Observer, OperatingPoint};
+//! use luenberger_runtime::{ObserverForm, LinearModel, Observer, OperatingPoint};
 //! // Drake's LuenbergerObserver test data: one step is A x̂ + B u + L (y − C x̂ − D u).
 //! let model = LinearModel {
 //!     a: [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]],
@@ -58,7 +58,7 @@
 //!     d: [[22.0], [23.0]],
 //! };
 //! let l = [[24.0, 25.0], [26.0, 27.0], [28.0, 29.0]];
-//! let mut obs = Observer::<f64, 3, 1, 2>::try_new(Form::Predictor, &model, &l, &OperatingPoint::origin())?;
+//! let mut obs = Observer::<f64, 3, 1, 2>::try_new(ObserverForm::Predictor, &model, &l, &OperatingPoint::origin())?;
 //! obs.reset(&[1.0, 2.0, 3.0]);
 //! obs.update(&[5.0, 6.0], &[4.0]);
 //! assert_eq!(obs.estimate(), [-9634.0, -10402.0, -11170.0]);
@@ -90,6 +90,10 @@ pub use dynamic::{
 };
 pub use error::RuntimeError;
 pub use fault::{Fault, Health, StepStatus};
-pub use observer::{Form, LinearModel, Observer, OperatingPoint};
+pub use observer::{LinearModel, Observer, ObserverForm, OperatingPoint};
+
+/// The former name of [`ObserverForm`].
+#[deprecated(since = "0.1.0", note = "renamed to ObserverForm (one name across the workspace)")]
+pub type Form = ObserverForm;
 pub use reduced::ReducedObserver;
 pub use scalar::Scalar;

@@ -46,7 +46,7 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> OperatingPoin
 
 /// Which observer equations the gain belongs to (mirrors the design crate's `ObserverForm`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Form {
+pub enum ObserverForm {
     /// `x̂[k+1] = Ad x̂[k] + Bd u[k] + L (y[k] − C x̂[k] − D u[k])`; error dynamics `Ad − L C`.
     Predictor,
     /// `x̄ = Ad x̂[k−1] + Bd u[k−1]`, `x̂[k] = x̄ + M (y[k] − C x̄ − D u[k])`; error dynamics
@@ -62,10 +62,10 @@ pub enum Form {
 ///
 /// # Equations (deviation coordinates `x̃ = x − x0`, `ũ = u − u0`, `ỹ = y − y0`, drift `w`)
 ///
-/// * [`Form::Predictor`]: [`update`](Self::update)`(y[k], u[k])` computes
+/// * [`ObserverForm::Predictor`]: [`update`](Self::update)`(y[k], u[k])` computes
 ///   `x̃[k+1] = Ad x̃ + Bd ũ + w + L (ỹ − C x̃ − D ũ)`, evaluated as
 ///   `(Ad − L C) x̃ + (Bd − L D) ũ + L ỹ + w` with the two products formed once at construction.
-/// * [`Form::Current`]: `update(y[k], u[k])` computes `x̄ = Ad x̃[k−1] + Bd ũ[k−1] + w` with the
+/// * [`ObserverForm::Current`]: `update(y[k], u[k])` computes `x̄ = Ad x̃[k−1] + Bd ũ[k−1] + w` with the
 ///   input of the previous call, then `x̃[k] = (I − M C) x̄ + M ỹ − M D ũ[k]`.
 ///
 /// The value given to [`reset`](Self::reset) (and the initial `x0`) is the estimate of the state
@@ -91,7 +91,7 @@ pub enum Form {
 /// counts them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Observer<T, const NX: usize, const NU: usize, const NY: usize> {
-    pub(crate) form: Form,
+    pub(crate) form: ObserverForm,
     /// Ad, column-major.
     pub(crate) a: [[T; NX]; NX],
     /// Bd, column-major.
@@ -289,7 +289,7 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, N
     }
 
     /// The form this observer runs.
-    pub fn form(&self) -> Form {
+    pub fn form(&self) -> ObserverForm {
         self.form
     }
 

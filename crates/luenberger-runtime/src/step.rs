@@ -16,12 +16,12 @@
 
 use crate::fault::{Fault, Health, StepStatus};
 use crate::kernels::{all_finite, mv_add, mv_add_2, mv_sub, sub_into};
-use crate::observer::Form;
+use crate::observer::ObserverForm;
 use crate::scalar::Scalar;
 
 /// The constant data of an observer, column-major matrices (`Ad`, `Bd`, gain, `F`, `G`, `C`, `D`).
 pub(crate) struct Mats<'a, T> {
-    pub form: Form,
+    pub form: ObserverForm,
     pub a: &'a [T],
     pub b: &'a [T],
     pub gain: &'a [T],
@@ -164,7 +164,7 @@ pub(crate) fn update<T: Scalar>(
         sub_into(w.yd, y, m.y0);
     }
     let status = match m.form {
-        Form::Predictor => {
+        ObserverForm::Predictor => {
             if fault.is_none() {
                 fault = gate_fault(m, w.yd, s.xhat, w.ud, w.e);
             }
@@ -175,7 +175,7 @@ pub(crate) fn update<T: Scalar>(
             }
             commit(s.xhat, w.p0, fault)
         }
-        Form::Current => {
+        ObserverForm::Current => {
             if *s.posterior {
                 propagate(m, s.xhat, s.u_applied, w.p0);
             } else {
@@ -213,7 +213,7 @@ pub(crate) fn correct<T: Scalar>(
 ) -> StepStatus {
     let mut fault = measurement_fault(m, y);
     match m.form {
-        Form::Predictor => {
+        ObserverForm::Predictor => {
             if let Some(f) = fault {
                 *s.pending = false;
                 let st = StepStatus::Rejected(f);
@@ -224,7 +224,7 @@ pub(crate) fn correct<T: Scalar>(
             *s.pending = true;
             StepStatus::Accepted
         }
-        Form::Current => {
+        ObserverForm::Current => {
             if fault.is_none() {
                 sub_into(w.yd, y, m.y0);
                 fault = gate_fault(m, w.yd, s.xhat, s.u_applied, w.e);
@@ -251,7 +251,7 @@ pub(crate) fn predict<T: Scalar>(
     w: &mut Scratch<'_, T>,
     u: &[T],
 ) -> StepStatus {
-    let decides = m.form == Form::Predictor && *s.pending;
+    let decides = m.form == ObserverForm::Predictor && *s.pending;
     *s.pending = false;
     let status = if !all_finite(u) {
         StepStatus::Rejected(Fault::NonFiniteInput)

@@ -8,7 +8,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use luenberger_runtime::{
-    Form, InputLimits, LinearModel, Observer, ObserverController, OperatingPoint, ReducedObserver,
+    InputLimits, LinearModel, Observer, ObserverController, ObserverForm, OperatingPoint, ReducedObserver,
 };
 
 struct Counting;
@@ -67,10 +67,14 @@ fn two_dof() -> (LinearModel<f64, 4, 2, 2>, [[f64; 2]; 4]) {
 fn no_allocation_in_one_million_steps() {
     let (model, l) = two_dof();
     let op = OperatingPoint { x: [0.3, -0.1, 0.0, 0.0], u: [1.0, 2.0], y: [0.3, -0.1], drift: [0.0; 4] };
-    let mut obs = Observer::<f64, 4, 2, 2>::try_new(Form::Predictor, &model, &l, &op).unwrap();
-    let mut cur =
-        Observer::<f32, 4, 2, 2>::try_new(Form::Current, &model_f32(&model), &l_f32(&l), &op_f32(&op))
-            .unwrap();
+    let mut obs = Observer::<f64, 4, 2, 2>::try_new(ObserverForm::Predictor, &model, &l, &op).unwrap();
+    let mut cur = Observer::<f32, 4, 2, 2>::try_new(
+        ObserverForm::Current,
+        &model_f32(&model),
+        &l_f32(&l),
+        &op_f32(&op),
+    )
+    .unwrap();
     let mut ctl = ObserverController::<f64, 4, 2, 2>::try_new(
         obs.clone(),
         &[[10.0, 0.0, 1.0, 0.0], [0.0, 10.0, 0.0, 1.0]],
@@ -143,12 +147,12 @@ fn no_allocation_in_one_million_run_time_sized_steps() {
     let dm = DynModel { nx: 4, nu: 2, ny: 2, a: &a, b: &b, c: &c, d: &d };
     let op =
         DynOperatingPoint { x: &[0.3, -0.1, 0.0, 0.0], u: &[1.0, 2.0], y: &[0.3, -0.1], drift: &[0.0; 4] };
-    let mut pred = DynObserver::try_new(Form::Predictor, &dm, &lf, Some(&op)).unwrap();
+    let mut pred = DynObserver::try_new(ObserverForm::Predictor, &dm, &lf, Some(&op)).unwrap();
     pred.set_innovation_gate(10.0).unwrap();
     pred.set_measurement_range(&[-5.0, -5.0], &[5.0, 5.0]).unwrap();
     let pred = pred.with_reinit(&[1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
     let mut pred = pred;
-    let mut cur = DynObserver::try_new(Form::Current, &dm, &lf, Some(&op)).unwrap().cast::<f32>();
+    let mut cur = DynObserver::try_new(ObserverForm::Current, &dm, &lf, Some(&op)).unwrap().cast::<f32>();
     let k = [10.0, 0.0, 1.0, 0.0, 0.0, 10.0, 0.0, 1.0];
     let limits = DynInputLimits { lower: &[-1.0, -1.0], upper: &[3.0, 3.0] };
     let mut ctl = DynObserverController::try_new(pred.clone(), &k, Some(&limits)).unwrap();

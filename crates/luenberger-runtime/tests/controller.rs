@@ -1,7 +1,9 @@
 //! Observer-based controller: `u = u0 − K (x̂ − x0)`, saturation reported, observer fed the
 //! applied (saturated) command.
 
-use luenberger_runtime::{Form, InputLimits, LinearModel, Observer, ObserverController, OperatingPoint};
+use luenberger_runtime::{
+    InputLimits, LinearModel, Observer, ObserverController, ObserverForm, OperatingPoint,
+};
 
 fn plant() -> LinearModel<f64, 2, 1, 1> {
     // Double integrator, Ts = 0.1: x = [q; q̇].
@@ -11,7 +13,8 @@ fn plant() -> LinearModel<f64, 2, 1, 1> {
 #[test]
 fn control_law_with_operating_point() {
     let op = OperatingPoint { x: [2.0, 0.0], u: [9.81], y: [2.0], drift: [0.0; 2] };
-    let obs = Observer::<f64, 2, 1, 1>::try_new(Form::Predictor, &plant(), &[[0.5], [1.0]], &op).unwrap();
+    let obs =
+        Observer::<f64, 2, 1, 1>::try_new(ObserverForm::Predictor, &plant(), &[[0.5], [1.0]], &op).unwrap();
     let mut ctl =
         ObserverController::<f64, 2, 1, 1>::try_new(obs, &[[3.0, 4.0]], &InputLimits::none()).unwrap();
     ctl.observer_mut().reset(&[2.5, -0.25]);
@@ -24,7 +27,7 @@ fn control_law_with_operating_point() {
 #[test]
 fn saturation_is_reported_and_fed_to_the_observer() {
     let obs = Observer::<f64, 2, 1, 1>::try_new(
-        Form::Predictor,
+        ObserverForm::Predictor,
         &plant(),
         &[[0.5], [1.0]],
         &OperatingPoint::origin(),
@@ -60,7 +63,7 @@ fn closed_loop_regulates_the_plant() {
     let (c1, c0) = (-1.0f64, 0.25f64);
     let l = [[2.0 + c1], [(1.0 + c1 + c0) / ts]];
     let op = OperatingPoint { x: [1.0, 0.0], u: [0.0], y: [1.0], drift: [0.0; 2] };
-    let obs = Observer::<f64, 2, 1, 1>::try_new(Form::Predictor, &plant(), &l, &op).unwrap();
+    let obs = Observer::<f64, 2, 1, 1>::try_new(ObserverForm::Predictor, &plant(), &l, &op).unwrap();
     let mut ctl = ObserverController::<f64, 2, 1, 1>::try_new(obs, &k, &InputLimits::none()).unwrap();
     let a = plant().a;
     let b = plant().b;
@@ -75,7 +78,7 @@ fn closed_loop_regulates_the_plant() {
 #[test]
 fn current_form_controller_uses_filtered_estimate() {
     let obs = Observer::<f64, 2, 1, 1>::try_new(
-        Form::Current,
+        ObserverForm::Current,
         &plant(),
         &[[1.0], [0.0]],
         &OperatingPoint::origin(),
@@ -91,7 +94,7 @@ fn current_form_controller_uses_filtered_estimate() {
 #[test]
 fn f32_cast_of_controller_runs() {
     let obs = Observer::<f64, 2, 1, 1>::try_new(
-        Form::Predictor,
+        ObserverForm::Predictor,
         &plant(),
         &[[0.5], [1.0]],
         &OperatingPoint::origin(),

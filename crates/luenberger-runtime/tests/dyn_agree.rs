@@ -6,8 +6,8 @@
 #![cfg(feature = "alloc")]
 
 use luenberger_runtime::{
-    DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint, Form, InputLimits,
-    LinearModel, Observer, ObserverController, OperatingPoint, StepStatus,
+    DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint, InputLimits,
+    LinearModel, Observer, ObserverController, ObserverForm, OperatingPoint, StepStatus,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -68,7 +68,7 @@ fn bits32(v: &[f32]) -> Vec<u32> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
-fn dyn_observer(form: Form, d: &Data) -> DynObserver<f64> {
+fn dyn_observer(form: ObserverForm, d: &Data) -> DynObserver<f64> {
     let model = DynModel { nx: d.nx, nu: d.nu, ny: d.ny, a: &d.a, b: &d.b, c: &d.c, d: &d.d };
     let op = DynOperatingPoint { x: &d.x0, u: &d.u0, y: &d.y0, drift: &d.drift };
     DynObserver::try_new(form, &model, &d.l, Some(&op)).unwrap()
@@ -80,7 +80,7 @@ macro_rules! agree {
         fn $name() {
             let mut rng = ChaCha8Rng::seed_from_u64(0x5eed + $nx * 100 + $nu * 10 + $ny);
             let mut saturated = 0;
-            for form in [Form::Predictor, Form::Current] {
+            for form in [ObserverForm::Predictor, ObserverForm::Current] {
                 for _trial in 0..3 {
                     let d = random(&mut rng, $nx, $nu, $ny);
                     let model = LinearModel::<f64, $nx, $nu, $ny> {
@@ -178,7 +178,7 @@ agree!(sizes_14_7_7, 14, 7, 7);
 fn wrong_lengths_are_a_shape_fault_not_a_panic() {
     use luenberger_runtime::Fault;
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    for form in [Form::Predictor, Form::Current] {
+    for form in [ObserverForm::Predictor, ObserverForm::Current] {
         let d = random(&mut rng, 3, 2, 2);
         let mut obs = dyn_observer(form, &d);
         let before = obs.estimate().to_vec();
@@ -208,24 +208,24 @@ fn construction_rejects_bad_data_with_typed_errors() {
     let good = DynModel { nx: 3, nu: 1, ny: 2, a: &d.a, b: &d.b, c: &d.c, d: &d.d };
     let short = DynModel { a: &d.a[..8], ..good };
     assert_eq!(
-        DynObserver::try_new(Form::Predictor, &short, &d.l, None).unwrap_err(),
+        DynObserver::try_new(ObserverForm::Predictor, &short, &d.l, None).unwrap_err(),
         RuntimeError::Length { what: "A", expected: 9, actual: 8 }
     );
     let mut c = d.c.clone();
     c[4] = f64::NAN;
     let nan = DynModel { c: &c, ..good };
     assert_eq!(
-        DynObserver::try_new(Form::Current, &nan, &d.l, None).unwrap_err(),
+        DynObserver::try_new(ObserverForm::Current, &nan, &d.l, None).unwrap_err(),
         RuntimeError::NonFinite { what: "C", row: 1, col: 1 }
     );
     let empty = DynModel { nx: 0, a: &[], b: &[], c: &[], d: &d.d, ..good };
     assert!(matches!(
-        DynObserver::try_new(Form::Predictor, &empty, &[], None),
+        DynObserver::try_new(ObserverForm::Predictor, &empty, &[], None),
         Err(RuntimeError::Dimension { .. })
     ));
     let huge = DynModel { nx: usize::MAX / 2, ..good };
-    assert!(DynObserver::try_new(Form::Predictor, &huge, &d.l, None).is_err());
-    let obs = DynObserver::try_new(Form::Predictor, &good, &d.l, None).unwrap();
+    assert!(DynObserver::try_new(ObserverForm::Predictor, &huge, &d.l, None).is_err());
+    let obs = DynObserver::try_new(ObserverForm::Predictor, &good, &d.l, None).unwrap();
     assert!(matches!(obs.clone().with_reinit(&[1.0; 5]), Err(RuntimeError::Length { .. })));
     let bad = DynInputLimits { lower: &[1.0], upper: &[0.0] };
     assert_eq!(

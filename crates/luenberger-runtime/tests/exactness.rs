@@ -2,7 +2,7 @@
 //! reference-cases.md T5.1), in both scalar types, with and without an operating point, and the
 //! split step equals the one-call step bit for bit.
 
-use luenberger_runtime::{Form, LinearModel, Observer, OperatingPoint};
+use luenberger_runtime::{LinearModel, Observer, ObserverForm, OperatingPoint};
 
 macro_rules! drake {
     ($t:ty) => {{
@@ -39,7 +39,8 @@ fn drake_case_f64_exact() {
     assert_eq!(dense_i64(&[1, 2, 3], 4, &[5, 6]), [-9634, -10402, -11170]);
     let (model, l) = drake!(f64);
     let mut obs =
-        Observer::<f64, 3, 1, 2>::try_new(Form::Predictor, &model, &l, &OperatingPoint::origin()).unwrap();
+        Observer::<f64, 3, 1, 2>::try_new(ObserverForm::Predictor, &model, &l, &OperatingPoint::origin())
+            .unwrap();
     obs.reset(&[1.0, 2.0, 3.0]);
     obs.update(&[5.0, 6.0], &[4.0]);
     assert_eq!(obs.estimate(), [-9634.0, -10402.0, -11170.0]);
@@ -49,7 +50,8 @@ fn drake_case_f64_exact() {
 fn drake_case_f32_exact() {
     let (model, l) = drake!(f32);
     let mut obs =
-        Observer::<f32, 3, 1, 2>::try_new(Form::Predictor, &model, &l, &OperatingPoint::origin()).unwrap();
+        Observer::<f32, 3, 1, 2>::try_new(ObserverForm::Predictor, &model, &l, &OperatingPoint::origin())
+            .unwrap();
     obs.reset(&[1.0, 2.0, 3.0]);
     obs.update(&[5.0, 6.0], &[4.0]);
     assert_eq!(obs.estimate(), [-9634.0, -10402.0, -11170.0]);
@@ -60,7 +62,7 @@ fn drake_case_with_operating_point_exact() {
     // Raw coordinates shifted by an integer operating point: the deviation step is the same.
     let (model, l) = drake!(f64);
     let op = OperatingPoint { x: [100.0, -200.0, 300.0], u: [7.0], y: [-50.0, 60.0], drift: [1.0, 2.0, 3.0] };
-    let mut obs = Observer::<f64, 3, 1, 2>::try_new(Form::Predictor, &model, &l, &op).unwrap();
+    let mut obs = Observer::<f64, 3, 1, 2>::try_new(ObserverForm::Predictor, &model, &l, &op).unwrap();
     obs.reset(&[101.0, -198.0, 303.0]); // deviation [1, 2, 3]
     obs.update(&[-45.0, 66.0], &[11.0]); // deviations y = [5, 6], u = 4
     let expected = dense_i64(&[1, 2, 3], 4, &[5, 6]);
@@ -73,7 +75,8 @@ fn several_steps_exact() {
     // Integer data stays integer step after step (magnitudes stay below 2^53 for 3 steps).
     let (model, l) = drake!(f64);
     let mut obs =
-        Observer::<f64, 3, 1, 2>::try_new(Form::Predictor, &model, &l, &OperatingPoint::origin()).unwrap();
+        Observer::<f64, 3, 1, 2>::try_new(ObserverForm::Predictor, &model, &l, &OperatingPoint::origin())
+            .unwrap();
     let mut x = [1i64, -2, 3];
     obs.reset(&[1.0, -2.0, 3.0]);
     for k in 0..3i64 {
@@ -88,7 +91,7 @@ fn several_steps_exact() {
 fn split_step_equals_update_bit_for_bit_predictor() {
     let (model, l) = drake!(f64);
     let op = OperatingPoint { x: [0.5, -0.25, 0.125], u: [0.3], y: [0.1, -0.7], drift: [0.0; 3] };
-    let mut one = Observer::<f64, 3, 1, 2>::try_new(Form::Predictor, &model, &l, &op).unwrap();
+    let mut one = Observer::<f64, 3, 1, 2>::try_new(ObserverForm::Predictor, &model, &l, &op).unwrap();
     let mut two = one.clone();
     one.reset(&[0.1, 0.2, 0.3]);
     two.reset(&[0.1, 0.2, 0.3]);
@@ -106,7 +109,8 @@ fn split_step_equals_update_bit_for_bit_predictor() {
 fn predict_without_measurement_is_open_loop() {
     let (model, l) = drake!(f64);
     let mut obs =
-        Observer::<f64, 3, 1, 2>::try_new(Form::Predictor, &model, &l, &OperatingPoint::origin()).unwrap();
+        Observer::<f64, 3, 1, 2>::try_new(ObserverForm::Predictor, &model, &l, &OperatingPoint::origin())
+            .unwrap();
     obs.reset(&[1.0, 2.0, 3.0]);
     obs.predict(&[4.0]);
     // A x̂ + B u = [14 + 40, 32 + 44, 50 + 48].
@@ -118,7 +122,8 @@ fn current_form_exact() {
     // x̄ = A x̂[k−1] + B u[k−1];  x̂[k] = x̄ + M (y[k] − C x̄ − D u[k]).
     let (model, m) = drake!(f64);
     let mut obs =
-        Observer::<f64, 3, 1, 2>::try_new(Form::Current, &model, &m, &OperatingPoint::origin()).unwrap();
+        Observer::<f64, 3, 1, 2>::try_new(ObserverForm::Current, &model, &m, &OperatingPoint::origin())
+            .unwrap();
     obs.reset(&[1.0, 2.0, 3.0]);
     // First update after a reset: the reset value is the prior x̄ of this sample.
     let xbar: [i64; 3] = [1, 2, 3];
@@ -142,7 +147,8 @@ fn current_form_exact() {
 fn current_form_split_uses_held_input_for_feedthrough() {
     let (model, m) = drake!(f64);
     let mut obs =
-        Observer::<f64, 3, 1, 2>::try_new(Form::Current, &model, &m, &OperatingPoint::origin()).unwrap();
+        Observer::<f64, 3, 1, 2>::try_new(ObserverForm::Current, &model, &m, &OperatingPoint::origin())
+            .unwrap();
     obs.reset(&[1.0, 2.0, 3.0]);
     obs.predict(&[4.0]);
     let xbar: [i64; 3] =
@@ -158,7 +164,7 @@ fn current_form_split_uses_held_input_for_feedthrough() {
 #[test]
 fn const_construction_from_literals() {
     const OBS: Observer<f64, 3, 1, 2> = match Observer::<f64, 3, 1, 2>::try_new(
-        Form::Predictor,
+        ObserverForm::Predictor,
         &LinearModel {
             a: [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]],
             b: [[10.0], [11.0], [12.0]],

@@ -8,7 +8,7 @@
 #![cfg(feature = "alloc")]
 
 use luenberger_runtime::{
-    DynModel, DynObserver, Fault, Form, Health, LinearModel, Observer, OperatingPoint, StepStatus,
+    DynModel, DynObserver, Fault, Health, LinearModel, Observer, ObserverForm, OperatingPoint, StepStatus,
 };
 use proptest::prelude::*;
 
@@ -32,7 +32,7 @@ fn flat<const C: usize>(m: &[[f64; C]]) -> Vec<f64> {
     m.iter().flatten().copied().collect()
 }
 
-fn build(form: Form, range: bool, gate: bool) -> (Observer<f64, 4, 2, 2>, DynObserver<f64>) {
+fn build(form: ObserverForm, range: bool, gate: bool) -> (Observer<f64, 4, 2, 2>, DynObserver<f64>) {
     let m = model();
     let mut fixed = Observer::<f64, 4, 2, 2>::try_new(form, &m, &L, &OperatingPoint::origin())
         .unwrap()
@@ -139,7 +139,7 @@ proptest! {
         gate in any::<bool>(),
         steps in prop::collection::vec((0u8..12, 0u8..8, 0u8..10, -1.0f64..1.0, -1.0f64..1.0), 1..80),
     ) {
-        let form = if current { Form::Current } else { Form::Predictor };
+        let form = if current { ObserverForm::Current } else { ObserverForm::Predictor };
         let (mut fixed, mut dynamic) = build(form, range, gate);
         let mut count = Count::default();
         for (k, &(ykind, ukind, op, a, b)) in steps.iter().enumerate() {
@@ -170,7 +170,7 @@ proptest! {
                     let p = (fixed.predict(&u), dynamic.predict(&u));
                     prop_assert_eq!(p.0, p.1);
                     match form {
-                        Form::Predictor => {
+                        ObserverForm::Predictor => {
                             // Decided in correct (finite, range) or in predict (input, gate).
                             let st = if c.0.is_accepted() { p.0 } else { c.0 };
                             count.measured(st);
@@ -185,7 +185,7 @@ proptest! {
                                 }
                             }
                         }
-                        Form::Current => {
+                        ObserverForm::Current => {
                             count.measured(c.0);
                             if let StepStatus::Rejected(f) = p.0 {
                                 count.health.last_fault = Some(f);
@@ -200,7 +200,7 @@ proptest! {
                 _ => {
                     let s = (fixed.update(&y, &u), dynamic.update(&y, &u));
                     count.measured(s.0);
-                    if form == Form::Predictor {
+                    if form == ObserverForm::Predictor {
                         if let Some(want) = expected(y, x, u_bad, range, gate) {
                             prop_assert_eq!(s.0, want, "step {} class {}", k, ykind);
                         }
@@ -213,7 +213,7 @@ proptest! {
                     // input leaves the estimate unchanged.
                     if u_bad {
                         prop_assert_eq!(fixed.estimate(), before.estimate());
-                    } else if form == Form::Predictor && !s.0.is_accepted() && s.0 != StepStatus::Rejected(Fault::Diverged) {
+                    } else if form == ObserverForm::Predictor && !s.0.is_accepted() && s.0 != StepStatus::Rejected(Fault::Diverged) {
                         let mut open_loop = before.clone();
                         open_loop.predict(&u);
                         prop_assert_eq!(fixed.estimate(), open_loop.estimate());
@@ -236,7 +236,7 @@ proptest! {
 /// and reports `Diverged`, in both forms and both types.
 #[test]
 fn divergence_keeps_the_previous_estimate() {
-    for form in [Form::Predictor, Form::Current] {
+    for form in [ObserverForm::Predictor, ObserverForm::Current] {
         let m = LinearModel::<f64, 1, 1, 1> { a: [[1e200]], b: [[0.0]], c: [[1.0]], d: [[0.0]] };
         let mut fixed =
             Observer::<f64, 1, 1, 1>::try_new(form, &m, &[[0.0]], &OperatingPoint::origin()).unwrap();
@@ -262,7 +262,7 @@ fn divergence_keeps_the_previous_estimate() {
 #[test]
 fn configuration_is_validated() {
     use luenberger_runtime::RuntimeError;
-    let (mut fixed, mut dynamic) = build(Form::Predictor, false, false);
+    let (mut fixed, mut dynamic) = build(ObserverForm::Predictor, false, false);
     assert_eq!(fixed.set_innovation_gate(-1.0), Err(RuntimeError::InvalidGate));
     assert_eq!(dynamic.set_innovation_gate(f64::NAN), Err(RuntimeError::InvalidGate));
     assert_eq!(
@@ -278,7 +278,8 @@ fn configuration_is_validated() {
     assert_eq!(fixed.innovation_gate(), 0.0);
     // Without a re-initialisation matrix the call is refused.
     let mut bare =
-        Observer::<f64, 4, 2, 2>::try_new(Form::Predictor, &model(), &L, &OperatingPoint::origin()).unwrap();
+        Observer::<f64, 4, 2, 2>::try_new(ObserverForm::Predictor, &model(), &L, &OperatingPoint::origin())
+            .unwrap();
     assert_eq!(bare.reinitialize(&[0.0, 0.0]), StepStatus::Rejected(Fault::NoReinitMatrix));
     assert!(bare.with_reinit(&[[f64::NAN, 0.0]; 4]).is_err());
 }

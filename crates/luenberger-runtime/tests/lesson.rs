@@ -6,7 +6,7 @@
 mod common;
 
 use common::{lesson, mat_vec};
-use luenberger_runtime::{Form, LinearModel, Observer, OperatingPoint};
+use luenberger_runtime::{LinearModel, Observer, ObserverForm, OperatingPoint};
 
 fn model(f: &common::Lesson) -> LinearModel<f64, 4, 2, 2> {
     LinearModel { a: f.ad, b: f.bd, c: f.c, d: [[0.0; 2]; 2] }
@@ -24,9 +24,13 @@ fn fixture_state_order_is_ours() {
 #[test]
 fn lesson_experiment_final_error_below_1e_12() {
     let f = lesson();
-    let mut obs =
-        Observer::<f64, 4, 2, 2>::try_new(Form::Predictor, &model(&f), &f.l, &OperatingPoint::origin())
-            .unwrap();
+    let mut obs = Observer::<f64, 4, 2, 2>::try_new(
+        ObserverForm::Predictor,
+        &model(&f),
+        &f.l,
+        &OperatingPoint::origin(),
+    )
+    .unwrap();
     obs.reset(&[0.0; 4]);
     let u = [0.0; 2];
     let mut x = f.x0;
@@ -59,9 +63,13 @@ fn lesson_experiment_final_error_below_1e_12() {
 #[test]
 fn lesson_experiment_in_f32_converges_to_f32_roundoff() {
     let f = lesson();
-    let obs64 =
-        Observer::<f64, 4, 2, 2>::try_new(Form::Predictor, &model(&f), &f.l, &OperatingPoint::origin())
-            .unwrap();
+    let obs64 = Observer::<f64, 4, 2, 2>::try_new(
+        ObserverForm::Predictor,
+        &model(&f),
+        &f.l,
+        &OperatingPoint::origin(),
+    )
+    .unwrap();
     let mut obs = obs64.cast::<f32>();
     let mut x = f.x0;
     for _ in 0..f.steps {
@@ -84,9 +92,13 @@ fn lesson_experiment_in_f32_converges_to_f32_roundoff() {
 fn lesson_error_obeys_the_error_dynamics_each_step() {
     // e[k+1] = (Ad − L C) e[k] holds step by step, to round-off.
     let f = lesson();
-    let mut obs =
-        Observer::<f64, 4, 2, 2>::try_new(Form::Predictor, &model(&f), &f.l, &OperatingPoint::origin())
-            .unwrap();
+    let mut obs = Observer::<f64, 4, 2, 2>::try_new(
+        ObserverForm::Predictor,
+        &model(&f),
+        &f.l,
+        &OperatingPoint::origin(),
+    )
+    .unwrap();
     let mut ae = [[0.0; 4]; 4];
     for i in 0..4 {
         for j in 0..4 {

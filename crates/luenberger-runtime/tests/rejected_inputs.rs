@@ -2,7 +2,7 @@
 //! entry; wrong sizes do not compile (const generics) and the reduced partition is checked.
 
 use luenberger_runtime::{
-    Form, InputLimits, LinearModel, Observer, ObserverController, OperatingPoint, ReducedObserver,
+    InputLimits, LinearModel, Observer, ObserverController, ObserverForm, OperatingPoint, ReducedObserver,
     RuntimeError,
 };
 
@@ -15,7 +15,7 @@ fn build(
     l: &[[f64; 1]; 2],
     op: &OperatingPoint<f64, 2, 1, 1>,
 ) -> RuntimeError {
-    Observer::<f64, 2, 1, 1>::try_new(Form::Predictor, m, l, op).unwrap_err()
+    Observer::<f64, 2, 1, 1>::try_new(ObserverForm::Predictor, m, l, op).unwrap_err()
 }
 
 #[test]
@@ -78,15 +78,16 @@ fn non_finite_operating_point() {
 #[test]
 fn f32_rejects_too() {
     let m = LinearModel::<f32, 1, 1, 1> { a: [[f32::NAN]], b: [[0.0]], c: [[1.0]], d: [[0.0]] };
-    let err = Observer::<f32, 1, 1, 1>::try_new(Form::Current, &m, &[[1.0]], &OperatingPoint::origin())
-        .unwrap_err();
+    let err =
+        Observer::<f32, 1, 1, 1>::try_new(ObserverForm::Current, &m, &[[1.0]], &OperatingPoint::origin())
+            .unwrap_err();
     assert_eq!(err, RuntimeError::NonFinite { what: "A", row: 0, col: 0 });
 }
 
 #[test]
 fn controller_gain_and_limits() {
     let obs = Observer::<f64, 2, 1, 1>::try_new(
-        Form::Predictor,
+        ObserverForm::Predictor,
         &model(),
         &[[0.5], [1.0]],
         &OperatingPoint::origin(),

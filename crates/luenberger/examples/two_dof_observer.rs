@@ -10,8 +10,8 @@
 
 use luenberger::verify::DiscreteLinearPlant;
 use luenberger::{
-    deploy, discretize, joint_model, observer_gain, simulate_plant, Complex, Method, Model, ObserverForm,
-    PlaceOptions, SimulationOptions, StateOrder,
+    deploy, discretize, joint_model, observer_gain, simulate_plant, Complex, Method, ObserverForm,
+    PlaceOptions, SimulationOptions, StateOrder, StateSpace,
 };
 use nalgebra::DVector;
 
@@ -22,7 +22,7 @@ fn main() -> Result<(), luenberger::Error> {
 
     let poles: Vec<Complex<f64>> = [0.3, 0.35, 0.4, 0.45].iter().map(|&p| Complex::new(p, 0.0)).collect();
     let design = observer_gain(
-        &Model::Discrete(sys.clone()),
+        &StateSpace::Discrete(sys.clone()),
         &poles,
         ObserverForm::Predictor,
         &PlaceOptions::default(),

@@ -17,12 +17,12 @@
 //! `reinitialize(y)` sets `x̂ − x0 = C⁺ (y − y0)`: for `C = [I 0]` the positions are set and the
 //! velocities zeroed.
 
-use crate::design::{Model, ObserverDesign, ObserverForm, StateFeedbackDesign};
+use crate::design::{ObserverDesign, ObserverForm, StateFeedbackDesign, StateSpace};
 use crate::error::{Error, Result};
 use crate::state_space::DiscreteStateSpace;
 use crate::validate;
 use luenberger_runtime::{
-    DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint, Form, InputLimits,
+    DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint, InputLimits,
     LinearModel, Observer, ObserverController, OperatingPoint, Scalar,
 };
 use nalgebra::{DMatrix, DVector};
@@ -40,7 +40,7 @@ use nalgebra::{DMatrix, DVector};
 ///
 /// # Examples
 /// ```
-/// use luenberger::{deploy, DiscreteStateSpace, Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport};
+/// use luenberger::{deploy, DiscreteStateSpace, StateSpace, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport};
 /// use nalgebra::dmatrix;
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
 /// let report = PlacementReport {
@@ -48,7 +48,7 @@ use nalgebra::{DMatrix, DVector};
 ///     gain_norm: 0.0, iterations: 0, method: PlacementMethod::Ackermann,
 ///     status: luenberger::PlacementStatus::Converged, warnings: vec![],
 /// };
-/// let design = ObserverDesign { gain: dmatrix![2.0; 10.0], form: ObserverForm::Predictor, model: Model::Discrete(sys), report };
+/// let design = ObserverDesign { gain: dmatrix![2.0; 10.0], form: ObserverForm::Predictor, model: StateSpace::Discrete(sys), report };
 /// let mut obs = deploy::observer::<f32, 2, 1, 1>(&design)?;
 /// obs.update(&[1.0], &[0.0]);
 /// assert_eq!(obs.estimate(), [2.0, 10.0]);
@@ -68,8 +68,8 @@ pub fn observer<T: Scalar, const NX: usize, const NU: usize, const NY: usize>(
     let gain = array::<NX, NY>("observer gain", &design.gain)?;
     let op = operating_point::<NX, NU, NY>(sys)?;
     let form = match design.form {
-        ObserverForm::Predictor => Form::Predictor,
-        ObserverForm::Current => Form::Current,
+        ObserverForm::Predictor => luenberger_runtime::ObserverForm::Predictor,
+        ObserverForm::Current => luenberger_runtime::ObserverForm::Current,
     };
     let r = array::<NX, NY>("re-initialisation matrix C⁺", &reinit_matrix(sys.c())?)?;
     let obs = Observer::<f64, NX, NU, NY>::try_new(form, &model, &gain, &op)
@@ -167,10 +167,10 @@ fn same_models(obs_sys: &DiscreteStateSpace, fb_sys: &DiscreteStateSpace) -> Res
     Ok(())
 }
 
-pub(crate) fn discrete(model: &Model) -> Result<&DiscreteStateSpace> {
+pub(crate) fn discrete(model: &StateSpace) -> Result<&DiscreteStateSpace> {
     match model {
-        Model::Discrete(s) => Ok(s),
-        Model::Continuous(_) => Err(Error::InvalidArgument {
+        StateSpace::Discrete(s) => Ok(s),
+        StateSpace::Continuous(_) => Err(Error::InvalidArgument {
             what: "model",
             value: "continuous-time".to_string(),
             reason: "the runtime runs discrete-time models; discretize the model first".to_string(),
@@ -235,10 +235,10 @@ pub(crate) fn operating_point<const NX: usize, const NU: usize, const NY: usize>
 ///
 /// # Examples
 /// ```
-/// use luenberger::{deploy, reduced_order_observer, Complex, DiscreteStateSpace, Model, PlaceOptions};
+/// use luenberger::{deploy, reduced_order_observer, Complex, DiscreteStateSpace, StateSpace, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
-/// let d = reduced_order_observer(&Model::Discrete(sys), &[Complex::new(0.0, 0.0)], &PlaceOptions::default())?;
+/// let d = reduced_order_observer(&StateSpace::Discrete(sys), &[Complex::new(0.0, 0.0)], &PlaceOptions::default())?;
 /// let mut obs = deploy::reduced_observer::<f64, 2, 1, 1, 1>(&d)?;
 /// // Constant velocity 2: deadbeat, exact after one step.
 /// for k in 0..3 {
@@ -289,7 +289,7 @@ fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
 ///
 /// # Examples
 /// ```
-/// use luenberger::{deploy, DiscreteStateSpace, Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport};
+/// use luenberger::{deploy, DiscreteStateSpace, StateSpace, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport};
 /// use nalgebra::dmatrix;
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
 /// let report = PlacementReport {
@@ -297,7 +297,7 @@ fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
 ///     gain_norm: 0.0, iterations: 0, method: PlacementMethod::Ackermann,
 ///     status: luenberger::PlacementStatus::Converged, warnings: vec![],
 /// };
-/// let design = ObserverDesign { gain: dmatrix![2.0; 10.0], form: ObserverForm::Predictor, model: Model::Discrete(sys), report };
+/// let design = ObserverDesign { gain: dmatrix![2.0; 10.0], form: ObserverForm::Predictor, model: StateSpace::Discrete(sys), report };
 /// let mut obs = deploy::dyn_observer::<f64>(&design)?;
 /// obs.update(&[1.0], &[0.0]);
 /// assert_eq!(obs.estimate(), &[2.0, 10.0]);
@@ -314,8 +314,8 @@ pub fn dyn_observer<T: Scalar>(design: &ObserverDesign) -> Result<DynObserver<T>
     let r = row_major(&reinit_matrix(sys.c())?);
     let model = DynModel { nx, nu, ny, a: &a, b: &b, c: &c, d: &d };
     let form = match design.form {
-        ObserverForm::Predictor => Form::Predictor,
-        ObserverForm::Current => Form::Current,
+        ObserverForm::Predictor => luenberger_runtime::ObserverForm::Predictor,
+        ObserverForm::Current => luenberger_runtime::ObserverForm::Current,
     };
     let op = sys.operating_point().map(|op| {
         (
@@ -344,7 +344,7 @@ pub fn dyn_observer<T: Scalar>(design: &ObserverDesign) -> Result<DynObserver<T>
 ///
 /// # Examples
 /// ```
-/// use luenberger::{deploy, DiscreteStateSpace, Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport, StateFeedbackDesign};
+/// use luenberger::{deploy, DiscreteStateSpace, StateSpace, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport, StateFeedbackDesign};
 /// use luenberger_runtime::DynInputLimits;
 /// use nalgebra::dmatrix;
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
@@ -353,8 +353,8 @@ pub fn dyn_observer<T: Scalar>(design: &ObserverDesign) -> Result<DynObserver<T>
 ///     gain_norm: 0.0, iterations: 0, method: PlacementMethod::Ackermann,
 ///     status: luenberger::PlacementStatus::Converged, warnings: vec![],
 /// };
-/// let observer = ObserverDesign { gain: dmatrix![1.0; 5.0], form: ObserverForm::Predictor, model: Model::Discrete(sys.clone()), report: report.clone() };
-/// let controller = StateFeedbackDesign { gain: dmatrix![10.0, 4.0], model: Model::Discrete(sys), report };
+/// let observer = ObserverDesign { gain: dmatrix![1.0; 5.0], form: ObserverForm::Predictor, model: StateSpace::Discrete(sys.clone()), report: report.clone() };
+/// let controller = StateFeedbackDesign { gain: dmatrix![10.0, 4.0], model: StateSpace::Discrete(sys), report };
 /// let limits = DynInputLimits { lower: &[-1.0], upper: &[1.0] };
 /// let mut ctl = deploy::dyn_observer_controller::<f64>(&controller, &observer, Some(&limits))?;
 /// ctl.observer_mut().reset(&[1.0, 0.0]).unwrap();

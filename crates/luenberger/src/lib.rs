@@ -51,7 +51,7 @@ pub use analysis::{
     Staircase,
 };
 pub use design::{
-    deadbeat_observer, faster_poles, observer_gain, place, reduced_order_observer, state_feedback, Model,
+    deadbeat_observer, faster_poles, observer_gain, place, reduced_order_observer, state_feedback,
     ObserverDesign, ObserverForm, PlaceOptions, PlacementMethod, PlacementReport, PlacementStatus,
     PlacementWarning, ReducedObserverDesign, StateFeedbackDesign,
 };
@@ -59,9 +59,13 @@ pub use discretize::{discretize, expm, Method};
 pub use error::{Error, Result};
 pub use model::{
     joint_model, second_order_model, ContinuousStateSpace, DiscreteStateSpace, OperatingPoint, StateOrder,
-    TimeDomain,
+    StateSpace, TimeDomain,
 };
 pub use nalgebra::{Complex, DMatrix, DVector};
+
+/// The former name of [`StateSpace`] (deprecated).
+#[allow(deprecated)]
+pub use model::Model;
 pub use verify::{
     mismatch_sweep, separation, simulate_observer, simulate_plant, simulate_reduced_observer, Encoder,
     Metrics, Mismatch, Plant, RunStatus, SeparationReport, SimulationOptions, SimulationReport, SweepReport,

@@ -6,7 +6,8 @@ mod common;
 
 use luenberger::verify::simulate_observer;
 use luenberger::{
-    deploy, observer_gain, state_feedback, Complex, DiscreteStateSpace, Model, ObserverForm, PlaceOptions,
+    deploy, observer_gain, state_feedback, Complex, DiscreteStateSpace, ObserverForm, PlaceOptions,
+    StateSpace,
 };
 use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
@@ -16,10 +17,10 @@ fn matrix(v: &Value) -> DMatrix<f64> {
     DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
 }
 
-fn lesson_model() -> Model {
+fn lesson_model() -> StateSpace {
     let v: Value =
         serde_json::from_str(include_str!("../../luenberger-runtime/tests/data/lesson_2dof.json")).unwrap();
-    Model::Discrete(
+    StateSpace::Discrete(
         DiscreteStateSpace::new(
             matrix(&v["ad"]),
             matrix(&v["bd"]),

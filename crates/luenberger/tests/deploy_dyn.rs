@@ -4,8 +4,8 @@
 //! bad designs with typed errors.
 
 use luenberger::{
-    deploy, observer_gain, state_feedback, Complex, DiscreteStateSpace, Error, Model, ObserverForm,
-    OperatingPoint, PlaceOptions,
+    deploy, observer_gain, state_feedback, Complex, DiscreteStateSpace, Error, ObserverForm, OperatingPoint,
+    PlaceOptions, StateSpace,
 };
 use luenberger_runtime::{DynInputLimits, InputLimits, StepStatus};
 use nalgebra::{DMatrix, DVector};
@@ -16,7 +16,7 @@ fn matrix(v: &Value) -> DMatrix<f64> {
     DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
 }
 
-fn lesson_model() -> Model {
+fn lesson_model() -> StateSpace {
     let v: Value =
         serde_json::from_str(include_str!("../../luenberger-runtime/tests/data/lesson_2dof.json")).unwrap();
     let sys = DiscreteStateSpace::new(
@@ -33,7 +33,7 @@ fn lesson_model() -> Model {
         y: DVector::from_vec(vec![0.3, -0.2]),
         drift: DVector::from_vec(vec![0.0, 0.0, 1e-4, -2e-4]),
     };
-    Model::Discrete(sys.with_operating_point(op).unwrap())
+    StateSpace::Discrete(sys.with_operating_point(op).unwrap())
 }
 
 fn real(p: &[f64]) -> Vec<Complex<f64>> {
@@ -141,12 +141,12 @@ fn dyn_conversions_refuse_bad_designs() {
         Err(Error::Runtime(_))
     ));
     // A model with another sample time.
-    let Model::Discrete(sys) = &model else { unreachable!() };
+    let StateSpace::Discrete(sys) = &model else { unreachable!() };
     let other =
         DiscreteStateSpace::new(sys.a().clone(), sys.b().clone(), sys.c().clone(), None, 2.0 * sys.ts())
             .unwrap();
     let mut fb_other = fb.clone();
-    fb_other.model = Model::Discrete(other);
+    fb_other.model = StateSpace::Discrete(other);
     assert!(matches!(
         deploy::dyn_observer_controller::<f64>(&fb_other, &obs, None),
         Err(Error::InvalidArgument { .. })

@@ -3,8 +3,8 @@
 
 use luenberger::verify::simulate_observer;
 use luenberger::{
-    deploy, ContinuousStateSpace, DiscreteStateSpace, Error, Model, ObserverDesign, ObserverForm,
-    PlacementMethod, PlacementReport, StateFeedbackDesign,
+    deploy, ContinuousStateSpace, DiscreteStateSpace, Error, ObserverDesign, ObserverForm, PlacementMethod,
+    PlacementReport, StateFeedbackDesign, StateSpace,
 };
 use luenberger_runtime::{InputLimits, RuntimeError};
 use nalgebra::{dmatrix, dvector};
@@ -32,7 +32,7 @@ fn design() -> ObserverDesign {
     ObserverDesign {
         gain: dmatrix![1.0; 5.0],
         form: ObserverForm::Predictor,
-        model: Model::Discrete(discrete(0.1)),
+        model: StateSpace::Discrete(discrete(0.1)),
         report: report(),
     }
 }
@@ -42,7 +42,7 @@ fn continuous_model_is_rejected() {
     let sys =
         ContinuousStateSpace::new(dmatrix![0.0, 1.0; 0.0, 0.0], dmatrix![0.0; 1.0], dmatrix![1.0, 0.0], None)
             .unwrap();
-    let d = ObserverDesign { model: Model::Continuous(sys), ..design() };
+    let d = ObserverDesign { model: StateSpace::Continuous(sys), ..design() };
     assert!(matches!(
         deploy::observer::<f64, 2, 1, 1>(&d).unwrap_err(),
         Error::InvalidArgument { what: "model", .. }
@@ -76,7 +76,7 @@ fn bad_limits_are_rejected() {
 fn mismatched_feedback_model_is_rejected() {
     let fb = StateFeedbackDesign {
         gain: dmatrix![1.0, 1.0],
-        model: Model::Discrete(discrete(0.01)),
+        model: StateSpace::Discrete(discrete(0.01)),
         report: report(),
     };
     let err = deploy::observer_controller::<f64, 2, 1, 1>(&design(), &fb, None).unwrap_err();

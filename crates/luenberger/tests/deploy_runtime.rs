@@ -4,8 +4,8 @@
 
 use luenberger::verify::simulate_observer;
 use luenberger::{
-    deploy, DiscreteStateSpace, Error, Model, ObserverDesign, ObserverForm, OperatingPoint, PlacementMethod,
-    PlacementReport, StateFeedbackDesign,
+    deploy, DiscreteStateSpace, Error, ObserverDesign, ObserverForm, OperatingPoint, PlacementMethod,
+    PlacementReport, StateFeedbackDesign, StateSpace,
 };
 use luenberger_runtime::InputLimits;
 use nalgebra::{DMatrix, DVector};
@@ -59,7 +59,7 @@ fn design(form: ObserverForm) -> ObserverDesign {
         ObserverForm::Predictor => l,
         ObserverForm::Current => sys.a().clone().try_inverse().unwrap() * l,
     };
-    ObserverDesign { gain, form, model: Model::Discrete(sys), report: report() }
+    ObserverDesign { gain, form, model: StateSpace::Discrete(sys), report: report() }
 }
 
 fn inputs(n: usize) -> Vec<DVector<f64>> {

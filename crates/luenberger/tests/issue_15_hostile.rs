@@ -7,8 +7,8 @@ use luenberger::analysis::{
 use luenberger::AnalysisWarning;
 use luenberger::TimeDomain;
 use luenberger::{
-    faster_poles, observer_gain, place, Complex, ContinuousStateSpace, DMatrix, Error, Model, ObserverForm,
-    PlaceOptions,
+    faster_poles, observer_gain, place, Complex, ContinuousStateSpace, DMatrix, Error, ObserverForm,
+    PlaceOptions, StateSpace,
 };
 use nalgebra::dmatrix;
 
@@ -48,7 +48,7 @@ fn svd_on_entries_near_1e155_does_not_panic() {
     finite_or_typed("place", place(&big, &big, &poles, &PlaceOptions::default()), |(k, rep)| {
         k.iter().all(|x| x.is_finite()) && rep.achieved.iter().all(|z| z.re.is_finite())
     });
-    let m = Model::Continuous(sys(big.clone(), big.clone(), big.clone()));
+    let m = StateSpace::Continuous(sys(big.clone(), big.clone(), big.clone()));
     finite_or_typed(
         "observer_gain",
         observer_gain(&m, &poles, ObserverForm::Predictor, &PlaceOptions::default()),
@@ -159,7 +159,7 @@ fn rank_verdicts_do_not_depend_on_the_state_scaling() {
     assert!(r.warnings.iter().any(|w| w.to_string().contains("badly scaled")));
     // observer_gain places [-1, -2] on the same pair.
     let d = observer_gain(
-        &Model::Continuous(s),
+        &StateSpace::Continuous(s),
         &real(&[-1.0, -2.0]),
         ObserverForm::Predictor,
         &PlaceOptions::default(),

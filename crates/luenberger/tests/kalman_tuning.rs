@@ -7,7 +7,9 @@ use luenberger::design::{
 };
 use luenberger::discretize::{measurement_noise, process_noise};
 use luenberger::verify::simulate_observer;
-use luenberger::{deploy, separation, Complex, DiscreteStateSpace, Model, ObserverForm, PlacementMethod};
+use luenberger::{
+    deploy, separation, Complex, DiscreteStateSpace, ObserverForm, PlacementMethod, StateSpace,
+};
 use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
 
@@ -16,17 +18,17 @@ fn matrix(v: &Value) -> DMatrix<f64> {
     DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
 }
 
-fn lesson() -> (Model, f64) {
+fn lesson() -> (StateSpace, f64) {
     let v: Value =
         serde_json::from_str(include_str!("../../luenberger-runtime/tests/data/lesson_2dof.json")).unwrap();
     let ts = v["ts"].as_f64().unwrap();
     let sys = DiscreteStateSpace::new(matrix(&v["ad"]), matrix(&v["bd"]), matrix(&v["c"]), None, ts).unwrap();
-    (Model::Discrete(sys), ts)
+    (StateSpace::Discrete(sys), ts)
 }
 
 /// Encoder noise 1e-3 rad per sample and process noise of covariance `w` per sample on the
 /// velocity states.
-fn noise_with(model: &Model, w: f64) -> NoiseModel {
+fn noise_with(model: &StateSpace, w: f64) -> NoiseModel {
     let n = model.a().nrows();
     let p = model.c().nrows();
     let mut g = DMatrix::zeros(n, n / 2);
@@ -38,12 +40,12 @@ fn noise_with(model: &Model, w: f64) -> NoiseModel {
 
 /// A small process noise (1e-5 per sample on the velocities): measurement noise dominates, which
 /// is where fast observers pay.
-fn noise(model: &Model) -> NoiseModel {
+fn noise(model: &StateSpace) -> NoiseModel {
     noise_with(model, 1e-10)
 }
 
 /// A large process noise: a fast Kalman filter.
-fn fast_noise(model: &Model) -> NoiseModel {
+fn fast_noise(model: &StateSpace) -> NoiseModel {
     noise_with(model, 1e-4)
 }
 

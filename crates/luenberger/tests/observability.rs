@@ -4,7 +4,7 @@
 
 use luenberger::analysis::*;
 use luenberger::discretize::{discretize, Method};
-use luenberger::{Complex, ContinuousStateSpace, DMatrix, Model, TimeDomain};
+use luenberger::{Complex, ContinuousStateSpace, DMatrix, StateSpace, TimeDomain};
 use nalgebra::dmatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -66,7 +66,7 @@ fn lesson_joint_models_are_observable_with_reported_margins() {
     assert!(r.modes.iter().all(|m| m.verdict == ModeVerdict::Retained && m.sigma_min > 0.3));
     // The discretized model keeps the property.
     let d = discretize(&joint, 1e-3, Method::Zoh).unwrap();
-    let rd = observability(&Model::Discrete(d), &AnalysisOptions::default()).unwrap();
+    let rd = observability(&StateSpace::Discrete(d), &AnalysisOptions::default()).unwrap();
     assert!(rd.holds && rd.domain == TimeDomain::Discrete);
 }
 

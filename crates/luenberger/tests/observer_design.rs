@@ -6,11 +6,11 @@ use common::{assert_poles, c, reals, SplitMix64};
 use luenberger::design::error_dynamics;
 use luenberger::{
     faster_poles, observer_gain, separation, state_feedback, Complex, ContinuousStateSpace, DMatrix,
-    DiscreteStateSpace, Model, ObserverForm, PlaceOptions, TimeDomain,
+    DiscreteStateSpace, ObserverForm, PlaceOptions, StateSpace, TimeDomain,
 };
 
-fn scalar(ad: f64) -> Model {
-    Model::Discrete(
+fn scalar(ad: f64) -> StateSpace {
+    StateSpace::Discrete(
         DiscreteStateSpace::new(
             DMatrix::from_element(1, 1, ad),
             DMatrix::from_element(1, 1, 1.0),
@@ -59,7 +59,7 @@ fn duality_on_seeded_random_models_both_forms() {
                 poles.push(c(rng.range(-0.9, 0.9), 0.0));
             }
         }
-        let model = Model::Discrete(sys.clone());
+        let model = StateSpace::Discrete(sys.clone());
         for form in [ObserverForm::Predictor, ObserverForm::Current] {
             let d = observer_gain(&model, &poles, form, &o).unwrap();
             if d.report.eigenvector_condition < 1e6 {
@@ -99,7 +99,8 @@ fn separation_holds_continuous_and_both_discrete_forms() {
     );
     let b = DMatrix::from_row_slice(4, 2, &[0.0, 0.0, 0.0, 0.0, 1.0, 0.2, 0.0, 0.8]);
     let cm = DMatrix::from_row_slice(2, 4, &[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
-    let sys = Model::Continuous(ContinuousStateSpace::new(a.clone(), b.clone(), cm.clone(), None).unwrap());
+    let sys =
+        StateSpace::Continuous(ContinuousStateSpace::new(a.clone(), b.clone(), cm.clone(), None).unwrap());
     let kp = [c(-2.0, 1.0), c(-2.0, -1.0), c(-3.0, 0.0), c(-4.0, 0.0)];
     let k = state_feedback(&sys, &kp, &o).unwrap();
     let lp = faster_poles(&kp, 5.0, TimeDomain::Continuous).unwrap();
@@ -116,7 +117,7 @@ fn separation_holds_continuous_and_both_discrete_forms() {
     let e = blk.exp();
     let ad = e.view((0, 0), (4, 4)).into_owned();
     let bd = e.view((0, 4), (4, 2)).into_owned();
-    let dsys = Model::Discrete(DiscreteStateSpace::new(ad, bd, cm, None, ts).unwrap());
+    let dsys = StateSpace::Discrete(DiscreteStateSpace::new(ad, bd, cm, None, ts).unwrap());
     let zk: Vec<Complex<f64>> = kp.iter().map(|p| (p * ts).exp()).collect();
     let kd = state_feedback(&dsys, &zk, &o).unwrap();
     let zl = faster_poles(&zk, 5.0, TimeDomain::Discrete).unwrap();
@@ -137,7 +138,7 @@ fn separation_of_deadbeat_designs_allows_for_the_jordan_blocks_and_says_so() {
     let ad = DMatrix::from_row_slice(2, 2, &[1.0, 0.1, 0.0, 1.0]);
     let bd = DMatrix::from_row_slice(2, 1, &[0.005, 0.1]);
     let cm = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
-    let sys = Model::Discrete(DiscreteStateSpace::new(ad, bd, cm, None, 0.1).unwrap());
+    let sys = StateSpace::Discrete(DiscreteStateSpace::new(ad, bd, cm, None, 0.1).unwrap());
     let k = state_feedback(&sys, &[c(0.0, 0.0), c(0.0, 0.0)], &o).unwrap();
     let l = luenberger::deadbeat_observer(&sys, ObserverForm::Predictor, &o).unwrap();
     let r = separation(&k, &l, 1e-9).unwrap();
@@ -164,7 +165,7 @@ fn loop_matrix_matches_a_direct_simulation_of_the_observer_equations() {
     let sys =
         DiscreteStateSpace::new(base.a().clone(), base.b().clone(), base.c().clone(), Some(d.clone()), 0.01)
             .unwrap();
-    let model = Model::Discrete(sys.clone());
+    let model = StateSpace::Discrete(sys.clone());
     let k = state_feedback(&model, &reals(&[0.5, 0.45, 0.4, 0.35]), &o).unwrap();
     let (ad, bd, cm) = (sys.a(), sys.b(), sys.c());
     let x = DMatrix::from_column_slice(4, 1, &[0.3, -1.0, 0.7, 0.2]);

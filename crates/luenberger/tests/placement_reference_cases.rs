@@ -10,8 +10,8 @@ use common::*;
 use luenberger::design::PartialPlacement;
 use luenberger::TimeDomain;
 use luenberger::{
-    observer_gain, place, Complex, ContinuousStateSpace, DMatrix, Model, ObserverForm, PlaceOptions,
-    PlacementMethod,
+    observer_gain, place, Complex, ContinuousStateSpace, DMatrix, ObserverForm, PlaceOptions,
+    PlacementMethod, StateSpace,
 };
 use luenberger::{PlacementStatus, PlacementWarning};
 
@@ -85,8 +85,9 @@ fn t1_1_python_control_complex_variant_and_observer_dual() {
     let a = knv_a();
     let cmat = knv_b().transpose();
     let sys = ContinuousStateSpace::new(a.clone(), DMatrix::zeros(4, 1), cmat.clone(), None).unwrap();
-    let obs = observer_gain(&Model::Continuous(sys), &p, ObserverForm::Predictor, &PlaceOptions::default())
-        .unwrap();
+    let obs =
+        observer_gain(&StateSpace::Continuous(sys), &p, ObserverForm::Predictor, &PlaceOptions::default())
+            .unwrap();
     assert_poles(&(&a - &obs.gain * &cmat), &p, 1e-8, 1e-8);
 }
 
@@ -299,7 +300,9 @@ fn t3_3_partial_placement_continuous_and_discrete() {
 
 fn obs_gain(a: &DMatrix<f64>, cm: &DMatrix<f64>, p: &[Complex<f64>]) -> DMatrix<f64> {
     let sys = ContinuousStateSpace::new(a.clone(), DMatrix::zeros(a.nrows(), 1), cm.clone(), None).unwrap();
-    observer_gain(&Model::Continuous(sys), p, ObserverForm::Predictor, &PlaceOptions::default()).unwrap().gain
+    observer_gain(&StateSpace::Continuous(sys), p, ObserverForm::Predictor, &PlaceOptions::default())
+        .unwrap()
+        .gain
 }
 
 fn assert_gain(k: &DMatrix<f64>, want: &[f64], tol: f64) {
@@ -412,8 +415,9 @@ fn t4_4_deadbeat() {
     let sys =
         luenberger::DiscreteStateSpace::new(ad.clone(), bd, DMatrix::identity(2, 2), None, 0.1).unwrap();
     for form in [ObserverForm::Predictor, ObserverForm::Current] {
-        let o = luenberger::deadbeat_observer(&Model::Discrete(sys.clone()), form, &PlaceOptions::default())
-            .unwrap();
+        let o =
+            luenberger::deadbeat_observer(&StateSpace::Discrete(sys.clone()), form, &PlaceOptions::default())
+                .unwrap();
         let e = luenberger::design::error_dynamics(&o);
         assert!((&e * &e).norm() <= 1e-12, "{form:?}: {e}");
     }

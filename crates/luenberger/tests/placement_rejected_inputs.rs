@@ -6,8 +6,8 @@ use common::{c, reals};
 use luenberger::design::PartialPlacement;
 use luenberger::TimeDomain;
 use luenberger::{
-    observer_gain, place, state_feedback, Complex, ContinuousStateSpace, DMatrix, Error, Model, ObserverForm,
-    PlaceOptions, PlacementMethod,
+    observer_gain, place, state_feedback, Complex, ContinuousStateSpace, DMatrix, Error, ObserverForm,
+    PlaceOptions, PlacementMethod, StateSpace,
 };
 
 fn car() -> (DMatrix<f64>, DMatrix<f64>) {
@@ -142,7 +142,7 @@ fn unobservable_pair_is_named_for_observers() {
     let cm = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 2.0, 0.0, 1.0]).transpose();
     let sys = ContinuousStateSpace::new(a, DMatrix::zeros(3, 1), cm, None).unwrap();
     let err = observer_gain(
-        &Model::Continuous(sys),
+        &StateSpace::Continuous(sys),
         &reals(&[-4.0, -5.0, -6.0]),
         ObserverForm::Predictor,
         &PlaceOptions::default(),
@@ -185,7 +185,7 @@ fn current_form_needs_a_discrete_model() {
     let (a, b) = car();
     let sys = ContinuousStateSpace::new(a, b, DMatrix::identity(4, 4), None).unwrap();
     let err = observer_gain(
-        &Model::Continuous(sys.clone()),
+        &StateSpace::Continuous(sys.clone()),
         &p4(),
         ObserverForm::Current,
         &PlaceOptions::default(),
@@ -193,7 +193,7 @@ fn current_form_needs_a_discrete_model() {
     .unwrap_err();
     assert!(matches!(err, Error::InvalidArgument { what: "form", .. }));
     let err = luenberger::deadbeat_observer(
-        &Model::Continuous(sys),
+        &StateSpace::Continuous(sys),
         ObserverForm::Predictor,
         &PlaceOptions::default(),
     )
@@ -204,7 +204,7 @@ fn current_form_needs_a_discrete_model() {
 #[test]
 fn unstable_observer_poles_are_allowed_but_warned() {
     let (a, b) = car();
-    let sys = Model::Continuous(ContinuousStateSpace::new(a, b, DMatrix::identity(4, 4), None).unwrap());
+    let sys = StateSpace::Continuous(ContinuousStateSpace::new(a, b, DMatrix::identity(4, 4), None).unwrap());
     let p = reals(&[-1.0, -2.0, 3.0, -4.0]);
     let obs = observer_gain(&sys, &p, ObserverForm::Predictor, &PlaceOptions::default()).unwrap();
     assert!(
@@ -247,10 +247,11 @@ fn faster_poles_rejects_bad_factors() {
 #[test]
 fn separation_rejects_mismatched_designs() {
     let (a, b) = car();
-    let s1 = Model::Continuous(
+    let s1 = StateSpace::Continuous(
         ContinuousStateSpace::new(a.clone(), b.clone(), DMatrix::identity(4, 4), None).unwrap(),
     );
-    let s2 = Model::Continuous(ContinuousStateSpace::new(a * 2.0, b, DMatrix::identity(4, 4), None).unwrap());
+    let s2 =
+        StateSpace::Continuous(ContinuousStateSpace::new(a * 2.0, b, DMatrix::identity(4, 4), None).unwrap());
     let k = state_feedback(&s1, &p4(), &PlaceOptions::default()).unwrap();
     let l = observer_gain(&s2, &p4(), ObserverForm::Predictor, &PlaceOptions::default()).unwrap();
     assert!(matches!(luenberger::separation(&k, &l, 1e-9), Err(Error::InvalidArgument { .. })));

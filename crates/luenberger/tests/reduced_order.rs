@@ -5,7 +5,7 @@ mod common;
 
 use luenberger::design::{reduced_order_observer, ReducedObserverDesign};
 use luenberger::verify::simulate_reduced_observer;
-use luenberger::{deploy, Complex, DiscreteStateSpace, Error, Model, OperatingPoint, PlaceOptions};
+use luenberger::{deploy, Complex, DiscreteStateSpace, Error, OperatingPoint, PlaceOptions, StateSpace};
 use nalgebra::{dmatrix, DMatrix, DVector};
 use serde_json::Value;
 
@@ -14,7 +14,7 @@ fn matrix(v: &Value) -> DMatrix<f64> {
     DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
 }
 
-fn lesson_model(with_point: bool) -> Model {
+fn lesson_model(with_point: bool) -> StateSpace {
     let v: Value =
         serde_json::from_str(include_str!("../../luenberger-runtime/tests/data/lesson_2dof.json")).unwrap();
     let sys = DiscreteStateSpace::new(
@@ -26,7 +26,7 @@ fn lesson_model(with_point: bool) -> Model {
     )
     .unwrap();
     if !with_point {
-        return Model::Discrete(sys);
+        return StateSpace::Discrete(sys);
     }
     let op = OperatingPoint {
         x: DVector::from_vec(vec![0.7, -0.4, 0.0, 0.0]),
@@ -34,7 +34,7 @@ fn lesson_model(with_point: bool) -> Model {
         y: DVector::from_vec(vec![0.7, -0.4]),
         drift: DVector::from_vec(vec![2e-5, -1e-5, 1e-4, -2e-4]),
     };
-    Model::Discrete(sys.with_operating_point(op).unwrap())
+    StateSpace::Discrete(sys.with_operating_point(op).unwrap())
 }
 
 fn poles() -> [Complex<f64>; 2] {
@@ -120,7 +120,7 @@ fn rejected_models_and_poles() {
     let opts = PlaceOptions::default();
     let p1 = [Complex::new(0.5, 0.0)];
     let disc = |c: DMatrix<f64>, d: Option<DMatrix<f64>>| {
-        Model::Discrete(
+        StateSpace::Discrete(
             DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], c, d, 0.1).unwrap(),
         )
     };
@@ -141,7 +141,7 @@ fn rejected_models_and_poles() {
     let e = reduced_order_observer(&disc(dmatrix![1.0, 0.0], None), &two, &opts).unwrap_err();
     assert!(matches!(e, Error::PoleCount { expected: 1, actual: 2 }), "{e:?}");
     // No unmeasured state reaches the measured one (A12 = 0).
-    let blind = Model::Discrete(
+    let blind = StateSpace::Discrete(
         DiscreteStateSpace::new(
             dmatrix![0.9, 0.0; 0.0, 1.2],
             dmatrix![1.0; 1.0],
@@ -154,7 +154,7 @@ fn rejected_models_and_poles() {
     let e = reduced_order_observer(&blind, &p1, &opts).unwrap_err();
     assert!(matches!(e, Error::NotObservable { rank: 1, states: 2, .. }), "{e:?}");
     // One of two unmeasured states is hidden: its mode 1.2 (unstable) is not requested.
-    let hidden = Model::Discrete(
+    let hidden = StateSpace::Discrete(
         DiscreteStateSpace::new(
             dmatrix![0.9, 0.1, 0.0; 0.0, 0.5, 0.0; 0.0, 0.0, 1.2],
             dmatrix![1.0; 1.0; 1.0],
@@ -185,7 +185,7 @@ fn deploy_rejects_wrong_sizes_and_continuous() {
     .unwrap();
     // Continuous design is fine (same G formula); deploying it is not.
     let dc = reduced_order_observer(
-        &Model::Continuous(cont),
+        &StateSpace::Continuous(cont),
         &[Complex::new(-20.0, 0.0)],
         &PlaceOptions::default(),
     )

@@ -6,8 +6,8 @@
 
 use luenberger::verify::separation_on_plant;
 use luenberger::{
-    faster_poles, observer_gain, separation, state_feedback, Complex, ContinuousStateSpace, Model,
-    ObserverForm, PlaceOptions, TimeDomain,
+    faster_poles, observer_gain, separation, state_feedback, Complex, ContinuousStateSpace, ObserverForm,
+    PlaceOptions, StateSpace, TimeDomain,
 };
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
@@ -19,11 +19,11 @@ fn normal(rng: &mut ChaCha8Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-fn random_model(rng: &mut ChaCha8Rng, m: usize, p: usize) -> Model {
+fn random_model(rng: &mut ChaCha8Rng, m: usize, p: usize) -> StateSpace {
     let a = DMatrix::from_fn(4, 4, |_, _| normal(rng));
     let b = DMatrix::from_fn(4, m, |_, _| normal(rng));
     let c = DMatrix::from_fn(p, 4, |_, _| normal(rng));
-    Model::Continuous(ContinuousStateSpace::new(a, b, c, None).unwrap())
+    StateSpace::Continuous(ContinuousStateSpace::new(a, b, c, None).unwrap())
 }
 
 fn random_poles(rng: &mut ChaCha8Rng) -> Vec<Complex<f64>> {
@@ -89,7 +89,7 @@ fn a_real_violation_is_still_detected() {
     // The same loop on the plant it was designed for holds.
     assert!(separation_on_plant(&model, &k, &l, 1e-9).unwrap().holds);
     // The plant's B is 30 % larger than the model's: the spectrum is no longer the union.
-    let plant = Model::Continuous(
+    let plant = StateSpace::Continuous(
         ContinuousStateSpace::new(model.a().clone(), model.b() * 1.3, model.c().clone(), None).unwrap(),
     );
     let r = separation_on_plant(&plant, &k, &l, 1e-9).unwrap();

@@ -5,7 +5,8 @@
 use luenberger::verify::{ContinuousLinearPlant, DiscreteLinearPlant};
 use luenberger::{
     observer_gain, simulate_plant, state_feedback, Complex, ContinuousStateSpace, DiscreteStateSpace,
-    Encoder, Error, Model, ObserverDesign, ObserverForm, PlaceOptions, Plant, RunStatus, SimulationOptions,
+    Encoder, Error, ObserverDesign, ObserverForm, PlaceOptions, Plant, RunStatus, SimulationOptions,
+    StateSpace,
 };
 use nalgebra::{dmatrix, dvector, DMatrix, DVector};
 use serde_json::Value;
@@ -37,7 +38,7 @@ fn real(p: &[f64]) -> Vec<Complex<f64>> {
 
 fn lesson_observer(form: ObserverForm) -> ObserverDesign {
     observer_gain(
-        &Model::Discrete(lesson_model()),
+        &StateSpace::Discrete(lesson_model()),
         &real(&[0.3, 0.35, 0.4, 0.45]),
         form,
         &PlaceOptions::default(),
@@ -97,7 +98,7 @@ fn continuous_plant_with_zoh_matches_the_discrete_model() {
     )
     .unwrap();
     let disc = luenberger::discretize::discretize(&cont, 0.001, luenberger::discretize::Method::Zoh).unwrap();
-    let model = Model::Discrete(disc.clone());
+    let model = StateSpace::Discrete(disc.clone());
     let ctrl = state_feedback(&model, &real(&[0.98, 0.97, 0.96, 0.95]), &PlaceOptions::default()).unwrap();
     let obs = observer_gain(
         &model,
@@ -192,7 +193,7 @@ fn blow_up_stops_cleanly_and_keeps_the_trajectory() {
     )
     .unwrap();
     let design = observer_gain(
-        &Model::Discrete(sys.clone()),
+        &StateSpace::Discrete(sys.clone()),
         &real(&[0.1, 0.2]),
         ObserverForm::Predictor,
         &PlaceOptions::default(),
@@ -263,7 +264,7 @@ fn bad_input_is_rejected() {
         ContinuousStateSpace::new(dmatrix![0.0, 1.0; 0.0, 0.0], dmatrix![0.0; 1.0], dmatrix![1.0, 0.0], None)
             .unwrap();
     let cd = observer_gain(
-        &Model::Continuous(cont.clone()),
+        &StateSpace::Continuous(cont.clone()),
         &real(&[-1.0, -2.0]),
         ObserverForm::Predictor,
         &PlaceOptions::default(),

@@ -6,7 +6,7 @@ use crate::report;
 use crate::CliError;
 use clap::Args;
 use luenberger::analysis::{controllability, observability, AnalysisOptions, PairReport};
-use luenberger::{analysis, Model};
+use luenberger::{analysis, StateSpace};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -27,7 +27,7 @@ pub struct AnalyzeArgs {
 #[derive(Debug, Serialize)]
 pub struct ModelAnalysis {
     /// The model analysed.
-    pub model: Model,
+    pub model: StateSpace,
     /// Eigenvalues of A.
     pub eigenvalues: Vec<luenberger::Complex<f64>>,
     /// Observability of (A, C).
@@ -49,7 +49,7 @@ pub struct AnalyzeOutput {
     pub method: Option<String>,
 }
 
-fn analyse(model: Model, opts: &AnalysisOptions) -> Result<ModelAnalysis, CliError> {
+fn analyse(model: StateSpace, opts: &AnalysisOptions) -> Result<ModelAnalysis, CliError> {
     let eigenvalues = analysis::eigenvalues(model.a())?;
     let observability = observability(&model, opts)?;
     let controllability = controllability(&model, opts)?;
@@ -68,8 +68,8 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), CliError> {
     let opts = AnalysisOptions { stability_margin: args.margin, ..Default::default() };
     let model = file.model()?;
     let discretized = match &model {
-        Model::Continuous(_) => file.discrete_model(None)?.map(Model::Discrete),
-        Model::Discrete(_) => None,
+        StateSpace::Continuous(_) => file.discrete_model(None)?.map(StateSpace::Discrete),
+        StateSpace::Discrete(_) => None,
     };
     let method = file.discretization()?.map(|(_, m)| m.to_string()).filter(|_| discretized.is_some());
     let out = AnalyzeOutput {
@@ -89,8 +89,8 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), CliError> {
     if let Some(d) = &out.discretized {
         println!();
         let ts = match &d.model {
-            Model::Discrete(s) => s.ts(),
-            Model::Continuous(_) => f64::NAN,
+            StateSpace::Discrete(s) => s.ts(),
+            StateSpace::Continuous(_) => f64::NAN,
         };
         print_model(
             &format!("discretized ({}, Ts = {} s)", out.method.as_deref().unwrap_or("?"), report::number(ts)),

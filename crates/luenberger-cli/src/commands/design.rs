@@ -28,8 +28,8 @@ use clap::Args;
 use luenberger::verify::{separation, SeparationReport};
 use luenberger::TimeDomain;
 use luenberger::{
-    faster_poles, observer_gain, state_feedback, Complex, Model, ObserverDesign, ObserverForm, PlaceOptions,
-    PlacementMethod, PlacementReport, StateFeedbackDesign,
+    faster_poles, observer_gain, state_feedback, Complex, ObserverDesign, ObserverForm, PlaceOptions,
+    PlacementMethod, PlacementReport, StateFeedbackDesign, StateSpace,
 };
 use serde::Serialize;
 use std::path::PathBuf;
@@ -169,12 +169,12 @@ pub fn design(file: &DesignFile, tolerance: f64) -> Result<DesignOutput, CliErro
         )));
     }
     let model = match file.discrete_model(None)? {
-        Some(d) => Model::Discrete(d),
+        Some(d) => StateSpace::Discrete(d),
         None => file.model()?,
     };
     let ts = match &model {
-        Model::Discrete(d) => Some(d.ts()),
-        Model::Continuous(_) => None,
+        StateSpace::Discrete(d) => Some(d.ts()),
+        StateSpace::Continuous(_) => None,
     };
     let domain = if ts.is_some() { TimeDomain::Discrete } else { TimeDomain::Continuous };
 

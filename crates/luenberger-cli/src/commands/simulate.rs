@@ -8,8 +8,8 @@ use crate::{plot, CliError};
 use clap::Args;
 use luenberger::verify::{ContinuousLinearPlant, DiscreteLinearPlant};
 use luenberger::{
-    analysis, mismatch_sweep, simulate_plant, Encoder, Mismatch, Model, Plant, RunStatus, SimulationOptions,
-    SimulationReport, SweepReport,
+    analysis, mismatch_sweep, simulate_plant, Encoder, Mismatch, Plant, RunStatus, SimulationOptions,
+    SimulationReport, StateSpace, SweepReport,
 };
 use luenberger_robot::RobotPlant;
 use nalgebra::DVector;
@@ -168,7 +168,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         .observer
         .as_ref()
         .ok_or_else(|| CliError::File(file.error("", "observer", "simulate needs an [observer] section")))?;
-    let Model::Discrete(dsys) = &observer.model else {
+    let StateSpace::Discrete(dsys) = &observer.model else {
         return Err(CliError::File(file.error(
             "",
             "discretize",
@@ -316,8 +316,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                 Box::new(RobotPlant::new(model, measured.as_deref(), ts, substeps, mm)?)
             }
             None => match file.model().map_err(|e| luenberger::Error::Plant(e.to_string()))? {
-                Model::Continuous(c) => Box::new(ContinuousLinearPlant::new(&c, ts)?),
-                Model::Discrete(d) => Box::new(DiscreteLinearPlant::new(&d)),
+                StateSpace::Continuous(c) => Box::new(ContinuousLinearPlant::new(&c, ts)?),
+                StateSpace::Discrete(d) => Box::new(DiscreteLinearPlant::new(&d)),
             },
         })
     };

@@ -36,7 +36,9 @@ use luenberger::design::{
 };
 use luenberger::discretize::{measurement_noise, process_noise};
 use luenberger::serde_rows::to_rows;
-use luenberger::{separation, Complex, DMatrix, Model, ObserverForm, SeparationReport, StateFeedbackDesign};
+use luenberger::{
+    separation, Complex, DMatrix, ObserverForm, SeparationReport, StateFeedbackDesign, StateSpace,
+};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -141,7 +143,7 @@ fn table<'a>(
 }
 
 /// The noise model of `[kalman]` for the design model.
-fn noise_model(file: &DesignFile, model: &Model) -> Result<Option<NoiseModel>, CliError> {
+fn noise_model(file: &DesignFile, model: &StateSpace) -> Result<Option<NoiseModel>, CliError> {
     let Some(v) = table(file, "kalman", &file.kalman)? else { return Ok(None) };
     let k: KalmanSection = typed(file, "kalman", v)?;
     let n = model.a().nrows();
@@ -163,10 +165,10 @@ fn noise_model(file: &DesignFile, model: &Model) -> Result<Option<NoiseModel>, C
     match k.noise.as_deref().unwrap_or("discrete") {
         "discrete" => Ok(Some(NoiseModel { g: Some(g), w, v: vv })),
         "continuous" => {
-            let Model::Discrete(d) = model else {
+            let StateSpace::Discrete(d) = model else {
                 return Ok(Some(NoiseModel { g: Some(g), w, v: vv }));
             };
-            let Model::Continuous(c) = file.model()? else {
+            let StateSpace::Continuous(c) = file.model()? else {
                 return Err(file
                     .error(
                         "kalman",
@@ -191,7 +193,7 @@ fn noise_model(file: &DesignFile, model: &Model) -> Result<Option<NoiseModel>, C
 
 fn lqr_of(
     file: &DesignFile,
-    model: &Model,
+    model: &StateSpace,
 ) -> Result<Option<(StateFeedbackDesign, RiccatiSolution)>, CliError> {
     let Some(v) = table(file, "lqr", &file.lqr)? else { return Ok(None) };
     let l: LqrSection = typed(file, "lqr", v)?;
@@ -269,7 +271,7 @@ fn kalman_output(k: &KalmanDesign) -> KalmanOutput {
 /// File errors for malformed sections, computation errors from the solvers.
 pub fn design_sections(
     file: &DesignFile,
-    model: &Model,
+    model: &StateSpace,
     controller: Option<&StateFeedbackDesign>,
     tolerance: f64,
 ) -> Result<Option<RiccatiSections>, CliError> {
@@ -413,7 +415,7 @@ pub fn sweep(file: &DesignFile) -> Result<TuneReport, CliError> {
             .error("", "discretize", "luenberger tune needs a discrete model or a [discretize] section")
             .into());
     };
-    let model = Model::Discrete(d);
+    let model = StateSpace::Discrete(d);
     let n = model.a().nrows();
     let Some(noise) = noise_model(file, &model)? else {
         return Err(file.error("", "kalman", "luenberger tune needs a [kalman] section (the noise)").into());

@@ -20,7 +20,7 @@
 //! * G. Kitagawa, "An algorithm for solving the matrix equation X = F X Fᵀ + S", Int. J. Control
 //!   25(5), 1977 (the Stein equation on the Schur form).
 
-use crate::analysis::LinearModel;
+use crate::analysis::LinearSystem;
 use crate::error::{Error, Result};
 use crate::linalg;
 use crate::model::TimeDomain;
@@ -77,7 +77,7 @@ pub fn stein(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 ///
 /// # Errors
 /// [`Error::Unstable`] for an unstable model; otherwise as [`lyapunov`].
-pub fn controllability_gramian<M: LinearModel + ?Sized>(model: &M) -> Result<DMatrix<f64>> {
+pub fn controllability_gramian<M: LinearSystem + ?Sized>(model: &M) -> Result<DMatrix<f64>> {
     let b = model.b();
     solve(model.a(), &(b * b.transpose()), model.domain())
 }
@@ -91,7 +91,7 @@ pub fn controllability_gramian<M: LinearModel + ?Sized>(model: &M) -> Result<DMa
 ///
 /// # Errors
 /// As [`controllability_gramian`].
-pub fn observability_gramian<M: LinearModel + ?Sized>(model: &M) -> Result<DMatrix<f64>> {
+pub fn observability_gramian<M: LinearSystem + ?Sized>(model: &M) -> Result<DMatrix<f64>> {
     let c = model.c();
     solve(&model.a().transpose(), &(c.transpose() * c), model.domain())
 }

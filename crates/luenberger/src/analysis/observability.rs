@@ -28,9 +28,9 @@
 //!   realizations", Kybernetika 26(2), 1990; SLICOT `AB01ND`.
 
 use crate::analysis::{AnalysisStatus, AnalysisWarning};
-use crate::design::Model;
 use crate::error::{Error, Result};
 use crate::linalg;
+use crate::model::StateSpace;
 use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
 use crate::validate;
 use nalgebra::{Complex, DMatrix};
@@ -39,7 +39,7 @@ use serde::{Deserialize, Serialize};
 pub(crate) use crate::model::TimeDomain;
 
 /// The models the analysis accepts: anything with `(A, B, C)` and a time domain.
-pub trait LinearModel {
+pub trait LinearSystem {
     /// State matrix.
     fn a(&self) -> &DMatrix<f64>;
     /// Input matrix.
@@ -50,7 +50,7 @@ pub trait LinearModel {
     fn domain(&self) -> TimeDomain;
 }
 
-impl LinearModel for ContinuousStateSpace {
+impl LinearSystem for ContinuousStateSpace {
     fn a(&self) -> &DMatrix<f64> {
         ContinuousStateSpace::a(self)
     }
@@ -65,7 +65,7 @@ impl LinearModel for ContinuousStateSpace {
     }
 }
 
-impl LinearModel for DiscreteStateSpace {
+impl LinearSystem for DiscreteStateSpace {
     fn a(&self) -> &DMatrix<f64> {
         DiscreteStateSpace::a(self)
     }
@@ -80,15 +80,15 @@ impl LinearModel for DiscreteStateSpace {
     }
 }
 
-impl LinearModel for Model {
+impl LinearSystem for StateSpace {
     fn a(&self) -> &DMatrix<f64> {
-        Model::a(self)
+        StateSpace::a(self)
     }
     fn b(&self) -> &DMatrix<f64> {
-        Model::b(self)
+        StateSpace::b(self)
     }
     fn c(&self) -> &DMatrix<f64> {
-        Model::c(self)
+        StateSpace::c(self)
     }
     fn domain(&self) -> TimeDomain {
         if self.is_discrete() {
@@ -672,7 +672,7 @@ impl PairReport {
 ///
 /// # References
 /// Kalman (1963), Hautus (1969), Van Dooren (1981); see the module documentation.
-pub fn observability<M: LinearModel + ?Sized>(model: &M, opts: &AnalysisOptions) -> Result<PairReport> {
+pub fn observability<M: LinearSystem + ?Sized>(model: &M, opts: &AnalysisOptions) -> Result<PairReport> {
     analyze_pair(model.a(), model.c(), model.domain(), opts, Property::Observability)
 }
 
@@ -685,7 +685,7 @@ pub fn observability<M: LinearModel + ?Sized>(model: &M, opts: &AnalysisOptions)
 ///
 /// # Errors
 /// As [`observability`].
-pub fn controllability<M: LinearModel + ?Sized>(model: &M, opts: &AnalysisOptions) -> Result<PairReport> {
+pub fn controllability<M: LinearSystem + ?Sized>(model: &M, opts: &AnalysisOptions) -> Result<PairReport> {
     analyze_pair(
         &model.a().transpose(),
         &model.b().transpose(),

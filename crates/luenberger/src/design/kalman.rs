@@ -30,7 +30,7 @@
 
 use super::lqr::riccati_report;
 use super::riccati::{check_positive_definite, solve, Problem, RiccatiSolution};
-use crate::design::{Model, ObserverDesign, ObserverForm};
+use crate::design::{ObserverDesign, ObserverForm, StateSpace};
 use crate::domain::TimeDomain;
 use crate::error::{Error, Result};
 use crate::validate;
@@ -267,17 +267,17 @@ pub struct KalmanDesign {
 /// # Examples
 /// ```
 /// use luenberger::design::{kalman, NoiseModel};
-/// use luenberger::{DiscreteStateSpace, Model, ObserverForm};
+/// use luenberger::{DiscreteStateSpace, StateSpace, ObserverForm};
 /// use nalgebra::dmatrix;
 /// let sys = DiscreteStateSpace::new(dmatrix![0.0], dmatrix![1.0], dmatrix![1.0], None, 0.1)?;
 /// let noise = NoiseModel { g: Some(dmatrix![0.1]), w: dmatrix![10.0], v: dmatrix![2.0] };
-/// let k = kalman(&Model::Discrete(sys), &noise)?;
+/// let k = kalman(&StateSpace::Discrete(sys), &noise)?;
 /// let current = k.current.unwrap();
 /// assert_eq!(current.form, ObserverForm::Current);
 /// assert!((current.gain[(0, 0)] - 1.0 / 21.0).abs() < 1e-15);
 /// # Ok::<(), luenberger::Error>(())
 /// ```
-pub fn kalman(model: &Model, noise: &NoiseModel) -> Result<KalmanDesign> {
+pub fn kalman(model: &StateSpace, noise: &NoiseModel) -> Result<KalmanDesign> {
     let a = model.a();
     let c = model.c();
     let n = a.nrows();
@@ -308,7 +308,7 @@ pub fn kalman(model: &Model, noise: &NoiseModel) -> Result<KalmanDesign> {
 }
 
 fn observer(
-    model: &Model,
+    model: &StateSpace,
     gain: DMatrix<f64>,
     form: ObserverForm,
     sol: &RiccatiSolution,

@@ -13,7 +13,7 @@
 //! [`StateFeedbackDesign`] for the rest of the toolkit (separation check, deployment).
 
 use super::riccati::{care, dare, RiccatiSolution};
-use crate::design::{Model, PlacementMethod, PlacementReport, StateFeedbackDesign};
+use crate::design::{PlacementMethod, PlacementReport, StateFeedbackDesign, StateSpace};
 use crate::error::Result;
 use nalgebra::DMatrix;
 
@@ -78,7 +78,7 @@ pub fn dlqr(
 /// # Errors
 /// As [`care`] / [`dare`].
 pub fn lqr_design(
-    model: &Model,
+    model: &StateSpace,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
     s: Option<&DMatrix<f64>>,

@@ -22,54 +22,9 @@ pub use self::riccati::*;
 pub use self::state_feedback::*;
 pub use self::tuning::*;
 
-use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
+pub(crate) use crate::model::StateSpace;
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
-
-/// A model in either time domain, for designs that accept both.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "domain", rename_all = "snake_case")]
-pub enum Model {
-    /// Continuous time.
-    Continuous(ContinuousStateSpace),
-    /// Discrete time, with its sample time.
-    Discrete(DiscreteStateSpace),
-}
-
-impl Model {
-    /// State matrix A.
-    pub fn a(&self) -> &DMatrix<f64> {
-        match self {
-            Model::Continuous(s) => s.a(),
-            Model::Discrete(s) => s.a(),
-        }
-    }
-    /// Input matrix B.
-    pub fn b(&self) -> &DMatrix<f64> {
-        match self {
-            Model::Continuous(s) => s.b(),
-            Model::Discrete(s) => s.b(),
-        }
-    }
-    /// Output matrix C.
-    pub fn c(&self) -> &DMatrix<f64> {
-        match self {
-            Model::Continuous(s) => s.c(),
-            Model::Discrete(s) => s.c(),
-        }
-    }
-    /// Feed-through D.
-    pub fn d(&self) -> &DMatrix<f64> {
-        match self {
-            Model::Continuous(s) => s.d(),
-            Model::Discrete(s) => s.d(),
-        }
-    }
-    /// True for discrete-time models.
-    pub fn is_discrete(&self) -> bool {
-        matches!(self, Model::Discrete(_))
-    }
-}
 
 /// Which observer equations the gain is meant for. An enum, never a bool.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -187,7 +142,7 @@ pub struct StateFeedbackDesign {
     #[serde(with = "crate::serde_rows::matrix")]
     pub gain: DMatrix<f64>,
     /// The model (with its operating point, if any).
-    pub model: Model,
+    pub model: StateSpace,
     /// How well the poles were placed.
     pub report: PlacementReport,
 }
@@ -202,7 +157,7 @@ pub struct ObserverDesign {
     /// Which observer equations `gain` belongs to.
     pub form: ObserverForm,
     /// The model (with its operating point, if any).
-    pub model: Model,
+    pub model: StateSpace,
     /// How well the error-dynamics poles were placed.
     pub report: PlacementReport,
 }

@@ -9,7 +9,7 @@
 //! Duality: `eig(A − L C) = eig(Aᵀ − Cᵀ Lᵀ)`, so `L = Kᵀ` where `K` places `(Aᵀ, Cᵀ)`
 //! (D. G. Luenberger, "Observers for multivariable systems", IEEE TAC 11(2), 1966).
 
-use crate::design::{Model, ObserverDesign, ObserverForm};
+use crate::design::{ObserverDesign, ObserverForm, StateSpace};
 use crate::error::{Error, Result};
 use crate::model::TimeDomain;
 use crate::pole_placement::{place, PlaceOptions, PlacementWarning};
@@ -32,12 +32,12 @@ use nalgebra::{Complex, DMatrix};
 ///
 /// # Examples
 /// ```
-/// use luenberger::{observer_gain, Complex, ContinuousStateSpace, Model, ObserverForm, PlaceOptions};
+/// use luenberger::{observer_gain, Complex, ContinuousStateSpace, StateSpace, ObserverForm, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// // ControlSystems.jl test: double integrator, observer poles at -2, -2 gives L = [4; 4].
 /// let sys = ContinuousStateSpace::new(dmatrix![0.0, 1.0; 0.0, 0.0], dmatrix![0.0; 1.0], dmatrix![1.0, 0.0], None)?;
 /// let p = [Complex::new(-2.0, 0.0); 2];
-/// let obs = observer_gain(&Model::Continuous(sys), &p, ObserverForm::Predictor, &PlaceOptions::default())?;
+/// let obs = observer_gain(&StateSpace::Continuous(sys), &p, ObserverForm::Predictor, &PlaceOptions::default())?;
 /// assert!((obs.gain[(0, 0)] - 4.0).abs() < 1e-9 && (obs.gain[(1, 0)] - 4.0).abs() < 1e-9);
 /// # Ok::<(), luenberger::Error>(())
 /// ```
@@ -46,7 +46,7 @@ use nalgebra::{Complex, DMatrix};
 /// Luenberger (1966, 1971); Franklin, Powell & Workman, *Digital Control of Dynamic Systems*
 /// (current estimator).
 pub fn observer_gain(
-    model: &Model,
+    model: &StateSpace,
     poles: &[Complex<f64>],
     form: ObserverForm,
     options: &PlaceOptions,
@@ -97,7 +97,7 @@ fn dual_error(e: Error) -> Error {
 }
 
 /// The time domain of a model.
-pub fn domain_of(model: &Model) -> TimeDomain {
+pub fn domain_of(model: &StateSpace) -> TimeDomain {
     if model.is_discrete() {
         TimeDomain::Discrete
     } else {
@@ -171,7 +171,7 @@ pub fn faster_poles(poles: &[Complex<f64>], factor: f64, domain: TimeDomain) -> 
 /// # Errors
 /// [`Error::InvalidArgument`] for a continuous model; otherwise as [`observer_gain`].
 pub fn deadbeat_observer(
-    model: &Model,
+    model: &StateSpace,
     form: ObserverForm,
     options: &PlaceOptions,
 ) -> Result<ObserverDesign> {

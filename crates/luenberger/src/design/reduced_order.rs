@@ -15,7 +15,7 @@
 //! ([`observer_gain`]) on that pair, so the report is the same: placed poles matched to the
 //! requested ones, the eigenvector condition number, warnings.
 
-use crate::design::{Model, ObserverForm, PlacementReport};
+use crate::design::{ObserverForm, PlacementReport, StateSpace};
 use crate::error::{Error, Result};
 use crate::observer::observer_gain;
 use crate::pole_placement::PlaceOptions;
@@ -30,7 +30,7 @@ pub struct ReducedObserverDesign {
     #[serde(with = "crate::serde_rows::matrix")]
     pub gain: DMatrix<f64>,
     /// The full model (`C = [I 0]`, `D = 0`), with its operating point if any.
-    pub model: Model,
+    pub model: StateSpace,
     /// How well the poles of `A22 − G A12` were placed.
     pub report: PlacementReport,
 }
@@ -106,11 +106,11 @@ impl ReducedObserverDesign {
 /// # Examples
 /// ```
 /// use luenberger::design::reduced_order_observer;
-/// use luenberger::{Complex, DiscreteStateSpace, Model, PlaceOptions};
+/// use luenberger::{Complex, DiscreteStateSpace, StateSpace, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// // Discrete double integrator, position measured: one pole for the velocity error.
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
-/// let d = reduced_order_observer(&Model::Discrete(sys), &[Complex::new(0.5, 0.0)], &PlaceOptions::default())?;
+/// let d = reduced_order_observer(&StateSpace::Discrete(sys), &[Complex::new(0.5, 0.0)], &PlaceOptions::default())?;
 /// // A22 − G A12 = 1 − 0.1 g = 0.5.
 /// assert!((d.gain[(0, 0)] - 5.0).abs() < 1e-12);
 /// assert!(d.report.max_relative_pole_error < 1e-12);
@@ -121,7 +121,7 @@ impl ReducedObserverDesign {
 /// D. G. Luenberger, "An introduction to observers", IEEE TAC 16(6), 1971; B. Gopinath, "On the
 /// control of linear multiple input-output systems", Bell Syst. Tech. J. 50(3), 1971.
 pub fn reduced_order_observer(
-    model: &Model,
+    model: &StateSpace,
     poles: &[Complex<f64>],
     options: &PlaceOptions,
 ) -> Result<ReducedObserverDesign> {
@@ -137,8 +137,8 @@ pub fn reduced_order_observer(
     // The pair (A22, A12) as a model of the same time domain, so the design's stability warnings
     // use the right region.
     let pair = match model {
-        Model::Continuous(_) => Model::Continuous(ContinuousStateSpace::new(a22, b2, a12, None)?),
-        Model::Discrete(s) => Model::Discrete(DiscreteStateSpace::new(a22, b2, a12, None, s.ts())?),
+        StateSpace::Continuous(_) => StateSpace::Continuous(ContinuousStateSpace::new(a22, b2, a12, None)?),
+        StateSpace::Discrete(s) => StateSpace::Discrete(DiscreteStateSpace::new(a22, b2, a12, None, s.ts())?),
     };
     let design = observer_gain(&pair, poles, ObserverForm::Predictor, options)?;
     Ok(ReducedObserverDesign { gain: design.gain, model: model.clone(), report: design.report })
@@ -146,7 +146,7 @@ pub fn reduced_order_observer(
 
 /// Checks `C = [I_p 0]` (exactly: it is a selection, not a measured quantity), `p < n` and
 /// `D = 0`; returns p.
-pub fn measured_states(model: &Model) -> Result<usize> {
+pub fn measured_states(model: &StateSpace) -> Result<usize> {
     let (c, d) = (model.c(), model.d());
     let (p, n) = (c.nrows(), c.ncols());
     let selection = (0..p).all(|i| (0..n).all(|j| c[(i, j)] == if i == j { 1.0 } else { 0.0 }));

@@ -1,6 +1,6 @@
 //! State-feedback design `u = −K x` (closed loop `A − B K`) by pole placement.
 
-use crate::design::{Model, StateFeedbackDesign};
+use crate::design::{StateFeedbackDesign, StateSpace};
 use crate::error::Result;
 use crate::observer::domain_of;
 use crate::pole_placement::{place, PlaceOptions, PlacementWarning};
@@ -18,12 +18,12 @@ use nalgebra::Complex;
 ///
 /// # Examples
 /// ```
-/// use luenberger::{state_feedback, Complex, DiscreteStateSpace, Model, PlaceOptions};
+/// use luenberger::{state_feedback, Complex, DiscreteStateSpace, StateSpace, PlaceOptions};
 /// use nalgebra::dmatrix;
 /// // Discrete double integrator (Ts = 1), poles 0.78 ± 0.18j: MATLAB gives K = [0.0808, 0.3996].
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 1.0; 0.0, 1.0], dmatrix![0.5; 1.0], dmatrix![1.0, 0.0], None, 1.0)?;
 /// let p = [Complex::new(0.78, 0.18), Complex::new(0.78, -0.18)];
-/// let d = state_feedback(&Model::Discrete(sys), &p, &PlaceOptions::default())?;
+/// let d = state_feedback(&StateSpace::Discrete(sys), &p, &PlaceOptions::default())?;
 /// assert!((d.gain[(0, 0)] - 0.0808).abs() < 1e-12 && (d.gain[(0, 1)] - 0.3996).abs() < 1e-12);
 /// # Ok::<(), luenberger::Error>(())
 /// ```
@@ -31,7 +31,7 @@ use nalgebra::Complex;
 /// # References
 /// See [`crate::place`].
 pub fn state_feedback(
-    model: &Model,
+    model: &StateSpace,
     poles: &[Complex<f64>],
     options: &PlaceOptions,
 ) -> Result<StateFeedbackDesign> {

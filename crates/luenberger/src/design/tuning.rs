@@ -25,7 +25,7 @@
 //! steps meet the target.
 
 use super::kalman::{dlqe, NoiseModel};
-use crate::design::{Model, ObserverDesign, ObserverForm};
+use crate::design::{ObserverDesign, ObserverForm, StateSpace};
 use crate::domain::TimeDomain;
 use crate::error::{Error, Result};
 use crate::gramian;
@@ -68,14 +68,14 @@ pub fn velocity_states_of_joint_model(n: usize) -> Option<Vec<usize>> {
 /// # Examples
 /// ```
 /// use luenberger::design::{dlqe, noise_analysis, NoiseModel};
-/// use luenberger::{DiscreteStateSpace, Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport};
+/// use luenberger::{DiscreteStateSpace, StateSpace, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport};
 /// use nalgebra::dmatrix;
 /// // Scalar random walk observed directly: any gain l gives Σ = (q + l² v) / (1 − (1 − l)²).
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0], dmatrix![1.0], dmatrix![1.0], None, 1.0)?;
 /// let report = PlacementReport { requested: vec![], achieved: vec![], max_relative_pole_error: 0.0,
 ///     eigenvector_condition: 1.0, gain_norm: 0.5, iterations: 0, method: PlacementMethod::Ackermann,
 ///     status: luenberger::PlacementStatus::Converged, warnings: vec![] };
-/// let design = ObserverDesign { gain: dmatrix![0.5], form: ObserverForm::Predictor, model: Model::Discrete(sys), report };
+/// let design = ObserverDesign { gain: dmatrix![0.5], form: ObserverForm::Predictor, model: StateSpace::Discrete(sys), report };
 /// let noise = NoiseModel { g: None, w: dmatrix![1.0], v: dmatrix![1.0] };
 /// let a = noise_analysis(&design, &noise, &[])?;
 /// assert!((a.covariance[(0, 0)] - 1.25 / 0.75).abs() < 1e-14);
@@ -256,7 +256,7 @@ pub fn steps_to_converge(e: &DMatrix<f64>, tolerance: f64, max_steps: usize) -> 
 /// tolerance; errors of the Kalman design and the noise analysis. A factor whose placement fails
 /// is skipped with a warning.
 pub fn tune(
-    model: &Model,
+    model: &StateSpace,
     controller_poles: &[Complex<f64>],
     noise: &NoiseModel,
     options: &TuneOptions,

@@ -6,8 +6,10 @@
 
 mod builders;
 pub(crate) mod domain;
+mod either;
 pub(crate) mod state_space;
 
 pub use self::builders::*;
 pub use self::domain::*;
+pub use self::either::*;
 pub use self::state_space::*;

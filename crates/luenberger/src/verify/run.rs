@@ -164,11 +164,11 @@ pub struct SimulationReport {
 /// The lesson's experiment, in short: the error obeys `Ad − L C` exactly on the linear plant.
 /// ```
 /// use luenberger::verify::DiscreteLinearPlant;
-/// use luenberger::{observer_gain, simulate_plant, Complex, DiscreteStateSpace, Model, ObserverForm, PlaceOptions, SimulationOptions};
+/// use luenberger::{observer_gain, simulate_plant, Complex, DiscreteStateSpace, StateSpace, ObserverForm, PlaceOptions, SimulationOptions};
 /// use nalgebra::{dmatrix, dvector};
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
 /// let poles = [Complex::new(0.3, 0.0), Complex::new(0.4, 0.0)];
-/// let obs = observer_gain(&Model::Discrete(sys.clone()), &poles, ObserverForm::Predictor, &PlaceOptions::default())?;
+/// let obs = observer_gain(&StateSpace::Discrete(sys.clone()), &poles, ObserverForm::Predictor, &PlaceOptions::default())?;
 /// let mut plant = DiscreteLinearPlant::new(&sys);
 /// let r = simulate_plant(&mut plant, &obs, None, &SimulationOptions::new(60, dvector![1.0, -0.5]), None)?;
 /// assert!(r.metrics.final_error < 1e-12);

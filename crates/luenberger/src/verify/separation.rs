@@ -150,9 +150,9 @@ pub fn loop_matrix(
 /// # Examples
 /// ```
 /// use luenberger::{observer_gain, separation, state_feedback};
-/// use luenberger::{Complex, ContinuousStateSpace, Model, ObserverForm, PlaceOptions};
+/// use luenberger::{Complex, ContinuousStateSpace, StateSpace, ObserverForm, PlaceOptions};
 /// use nalgebra::dmatrix;
-/// let sys = Model::Continuous(ContinuousStateSpace::new(
+/// let sys = StateSpace::Continuous(ContinuousStateSpace::new(
 ///     dmatrix![0.0, 1.0; 0.0, -1.0], dmatrix![0.0; 5.0], dmatrix![1.0, 0.0], None)?);
 /// let o = PlaceOptions::default();
 /// let k = state_feedback(&sys, &[Complex::new(-2.0, 1.0), Complex::new(-2.0, -1.0)], &o)?;
@@ -187,7 +187,7 @@ pub fn separation(
 /// As [`separation`], plus [`Error::Shape`] for a plant of other sizes and
 /// [`Error::InvalidArgument`] for a plant of the other time domain.
 pub fn separation_on_plant(
-    plant: &crate::design::Model,
+    plant: &crate::model::StateSpace,
     controller: &StateFeedbackDesign,
     observer: &ObserverDesign,
     tolerance: f64,

@@ -8,7 +8,7 @@
 //! the same linear model: `x[k+1] = x0 + Ad (x[k] − x0) + Bd (u[k] − u0) + w`,
 //! `y[k] = y0 + C (x[k] − x0) + D (u[k] − u0)`.
 
-use crate::design::{Model, ObserverDesign, ObserverForm};
+use crate::design::{ObserverDesign, ObserverForm, StateSpace};
 use crate::error::{Error, Result};
 use crate::state_space::DiscreteStateSpace;
 use crate::validate;
@@ -46,14 +46,14 @@ pub struct ObserverSimulation {
 /// # Examples
 /// ```
 /// use luenberger::simulate_observer;
-/// use luenberger::{DiscreteStateSpace, Model, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport};
+/// use luenberger::{DiscreteStateSpace, StateSpace, ObserverDesign, ObserverForm, PlacementMethod, PlacementReport};
 /// use nalgebra::{dmatrix, dvector};
 /// let sys = DiscreteStateSpace::new(dmatrix![1.0, 0.1; 0.0, 1.0], dmatrix![0.005; 0.1], dmatrix![1.0, 0.0], None, 0.1)?;
 /// // Deadbeat gain: Ad − L C is nilpotent, the error vanishes after two steps.
 /// let design = ObserverDesign {
 ///     gain: dmatrix![2.0; 10.0],
 ///     form: ObserverForm::Predictor,
-///     model: Model::Discrete(sys),
+///     model: StateSpace::Discrete(sys),
 ///     report: PlacementReport {
 ///         requested: vec![], achieved: vec![], max_relative_pole_error: 0.0,
 ///         eigenvector_condition: 1.0, gain_norm: 0.0, iterations: 0,
@@ -130,10 +130,10 @@ pub fn simulate_observer(
     Ok(sim)
 }
 
-fn discrete_model(model: &Model) -> Result<&DiscreteStateSpace> {
+fn discrete_model(model: &StateSpace) -> Result<&DiscreteStateSpace> {
     match model {
-        Model::Discrete(s) => Ok(s),
-        Model::Continuous(_) => Err(Error::InvalidArgument {
+        StateSpace::Discrete(s) => Ok(s),
+        StateSpace::Continuous(_) => Err(Error::InvalidArgument {
             what: "model",
             value: "continuous-time".to_string(),
             reason: "the simulation runs discrete-time models; discretize the model first".to_string(),
