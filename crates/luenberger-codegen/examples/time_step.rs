@@ -12,8 +12,8 @@
 //! [--repeat R]`. Prints one JSON object: best ns per step of each variant and the checksums.
 
 use luenberger_runtime::{
-    DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint, Form, InputLimits,
-    LinearModel, Observer, ObserverController, OperatingPoint,
+    DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint, InputLimits,
+    LinearModel, Observer, ObserverController, ObserverForm, OperatingPoint,
 };
 use serde_json::{json, Value};
 use std::hint::black_box;
@@ -25,7 +25,7 @@ struct Data {
     nx: usize,
     nu: usize,
     ny: usize,
-    form: Form,
+    form: ObserverForm,
     a: Vec<Vec<f64>>,
     b: Vec<Vec<f64>>,
     c: Vec<Vec<f64>>,
@@ -66,8 +66,8 @@ fn read(path: &str) -> Result<Data, String> {
     let s = root.get("spec").unwrap_or(&root);
     let size = |k: &str| s[k].as_u64().map(|v| v as usize).ok_or_else(|| format!("no `{k}`"));
     let form = match s["form"].as_str() {
-        Some("predictor") => Form::Predictor,
-        Some("current") => Form::Current,
+        Some("predictor") => ObserverForm::Predictor,
+        Some("current") => ObserverForm::Current,
         other => return Err(format!("unknown form {other:?}")),
     };
     let faults = &s["faults"];

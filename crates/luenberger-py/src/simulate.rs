@@ -9,7 +9,7 @@ use crate::{err, LuenbergerError};
 use luenberger::verify::{ContinuousLinearPlant, DiscreteLinearPlant, Plant, RunStatus, Trajectory};
 use luenberger::{
     observer_gain, simulate_plant, Complex, ContinuousStateSpace, DVector, DiscreteStateSpace, Encoder,
-    Model, ObserverForm, PlaceOptions, SimulationOptions,
+    ObserverForm, PlaceOptions, SimulationOptions, StateSpace,
 };
 use numpy::ndarray::Array2;
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArrayMethods};
@@ -72,7 +72,7 @@ pub(crate) fn simulate<'py>(
     let method: luenberger::PlacementMethod = method.parse().map_err(err)?;
     let p: Vec<Complex<f64>> = poles.to_owned_array().iter().map(|z| Complex::new(z.re, z.im)).collect();
     let options = PlaceOptions::with_method(method);
-    let observer = observer_gain(&Model::Discrete(sys.clone()), &p, form, &options).map_err(err)?;
+    let observer = observer_gain(&StateSpace::Discrete(sys.clone()), &p, form, &options).map_err(err)?;
     let x0 = vector("x0", Some(x0))?.unwrap_or_default();
     let mut sim = SimulationOptions::new(steps, x0);
     sim.xhat0 = vector("xhat0", xhat0)?;

@@ -13,7 +13,7 @@ use crate::design_file;
 use crate::{plot, CliError};
 use clap::Args;
 use luenberger::verify::DiscreteLinearPlant;
-use luenberger::{analysis, simulate_plant, DVector, Model, SimulationOptions};
+use luenberger::{analysis, simulate_plant, DVector, SimulationOptions, StateSpace};
 use luenberger_codegen::{Language, Precision};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -121,7 +121,7 @@ pub fn run(args: &DemoArgs) -> Result<(), CliError> {
     println!("\n{}", style.heading("Convergence experiment"));
     println!("  plant starts at q = (0.1, -0.05) rad at rest, the observer at zero; no input;");
     println!("  the observer runs in the deployed runtime (luenberger-runtime) on the linear plant.");
-    let Model::Discrete(dsys) = &obs.model else {
+    let StateSpace::Discrete(dsys) = &obs.model else {
         return Err(CliError::Internal("the built-in design is not discrete".into()));
     };
     let mut plant = DiscreteLinearPlant::new(dsys);

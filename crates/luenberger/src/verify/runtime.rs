@@ -80,7 +80,7 @@ pub(crate) fn runtime(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{observer_gain, Complex, DiscreteStateSpace, Model, ObserverForm, PlaceOptions};
+    use crate::{observer_gain, Complex, DiscreteStateSpace, ObserverForm, PlaceOptions, StateSpace};
     use nalgebra::DMatrix;
 
     /// A size no fixed-size table held (5 states, 1 input, 1 output): a chain of integrators.
@@ -92,9 +92,13 @@ mod tests {
         let c = DMatrix::from_fn(1, n, |_, j| if j == 0 { 1.0 } else { 0.0 });
         let sys = DiscreteStateSpace::new(a, b, c, None, 0.01).unwrap();
         let poles: Vec<Complex<f64>> = (0..n).map(|i| Complex::new(0.1 * i as f64, 0.0)).collect();
-        let obs =
-            observer_gain(&Model::Discrete(sys), &poles, ObserverForm::Predictor, &PlaceOptions::default())
-                .unwrap();
+        let obs = observer_gain(
+            &StateSpace::Discrete(sys),
+            &poles,
+            ObserverForm::Predictor,
+            &PlaceOptions::default(),
+        )
+        .unwrap();
         let mut rt = runtime(&obs, None).unwrap();
         rt.reset(&[0.0; 5]).unwrap();
         rt.update(&[1.0], &[0.0]);
