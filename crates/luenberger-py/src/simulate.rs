@@ -130,6 +130,6 @@ pub(crate) fn simulate<'py>(
     }
     m.set_item("velocity_rms", rows)?;
     out.set_item("metrics", m)?;
-    out.set_item("warnings", r.warnings.clone())?;
+    out.set_item("warnings", r.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>())?;
     Ok(out)
 }

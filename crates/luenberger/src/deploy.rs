@@ -19,7 +19,7 @@
 
 use crate::design::{ObserverDesign, ObserverForm, StateFeedbackDesign, StateSpace};
 use crate::error::{Error, Result};
-use crate::state_space::DiscreteStateSpace;
+use crate::model::DiscreteStateSpace;
 use crate::validate;
 use luenberger_runtime::{
     DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint, InputLimits,
@@ -249,10 +249,10 @@ pub(crate) fn operating_point<const NX: usize, const NU: usize, const NY: usize>
 /// # Ok::<(), luenberger::Error>(())
 /// ```
 pub fn reduced_observer<T: Scalar, const NX: usize, const NU: usize, const NY: usize, const NZ: usize>(
-    design: &crate::reduced_order::ReducedObserverDesign,
+    design: &crate::design::reduced_order::ReducedObserverDesign,
 ) -> Result<luenberger_runtime::ReducedObserver<T, NX, NU, NY, NZ>> {
     let sys = discrete(&design.model)?;
-    crate::reduced_order::measured_states(&design.model)?;
+    crate::design::reduced_order::measured_states(&design.model)?;
     let a = array::<NX, NX>("A", sys.a())?;
     let b = array::<NX, NU>("B", sys.b())?;
     // C = [I 0] with NY rows is checked through its shape.

@@ -37,15 +37,6 @@ pub mod validate;
 pub mod verify;
 pub mod warning;
 
-// Crate-internal names of the modules before the stage folders, so that code written against the
-// flat layout keeps compiling while the stages settle. Not public.
-#[allow(unused_imports)]
-pub(crate) use analysis::gramian;
-#[allow(unused_imports)]
-pub(crate) use design::{observer, pole_placement, reduced_order};
-#[allow(unused_imports)]
-pub(crate) use model::{domain, state_space};
-
 pub use analysis::{
     controllability, ctrb, observability, obsv, AnalysisOptions, AnalysisStatus, AnalysisWarning, PairReport,
     Staircase,

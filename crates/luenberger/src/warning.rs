@@ -11,8 +11,9 @@
 //! On deserialization the `message` is ignored (it is recomputed from the data).
 
 /// Serde helper for a `Vec` of warnings: each element is written as its internally tagged serde
-/// form plus a `message` field with its `Display` text.
-pub(crate) mod serde_list {
+/// form plus a `message` field with its `Display` text. Use it as
+/// `#[serde(with = "luenberger::warning::serde_list")]` on a field of your own report type.
+pub mod serde_list {
     use serde::de::DeserializeOwned;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
     use std::fmt::Display;
@@ -31,10 +32,18 @@ pub(crate) mod serde_list {
         warning: T,
     }
 
+    /// Writes each warning as its tagged form plus `message`.
+    ///
+    /// # Errors
+    /// The serializer's.
     pub fn serialize<S: Serializer, T: Serialize + Display>(v: &[T], s: S) -> Result<S::Ok, S::Error> {
         s.collect_seq(v.iter().map(|w| Out { warning: w, message: w.to_string() }))
     }
 
+    /// Reads the tagged forms back (the `message` is ignored).
+    ///
+    /// # Errors
+    /// The deserializer's, or an unknown `kind`.
     pub fn deserialize<'de, D: Deserializer<'de>, T: DeserializeOwned>(d: D) -> Result<Vec<T>, D::Error> {
         let v: Vec<In<T>> = Vec::deserialize(d)?;
         Ok(v.into_iter().map(|w| w.warning).collect())

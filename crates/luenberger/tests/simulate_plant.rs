@@ -208,7 +208,11 @@ fn blow_up_stops_cleanly_and_keeps_the_trajectory() {
     assert_eq!(r.steps_run, 35);
     assert_eq!(r.states.rows(), 35);
     assert_eq!(r.error_norms.len(), 35);
-    assert!(r.warnings.iter().any(|w| w.contains("diverged after 35")));
+    assert!(r
+        .warnings
+        .iter()
+        .any(|w| matches!(w, luenberger::verify::RunWarning::Diverged { step: 35, .. })
+            && w.to_string().contains("diverged after 35")));
 }
 
 /// Each bad input of the issue gets a typed error naming it.

@@ -92,7 +92,8 @@ struct Output<'a> {
     controller: bool,
     status: &'a RunStatus,
     metrics: &'a luenberger::Metrics,
-    warnings: &'a [String],
+    #[serde(serialize_with = "luenberger::warning::serde_list::serialize")]
+    warnings: &'a [luenberger::verify::RunWarning],
     error_norms: &'a [f64],
     sweep: Option<&'a SweepReport>,
     files: Vec<String>,

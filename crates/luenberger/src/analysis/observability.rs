@@ -31,7 +31,7 @@ use crate::analysis::{AnalysisStatus, AnalysisWarning};
 use crate::error::{Error, Result};
 use crate::linalg;
 use crate::model::StateSpace;
-use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
+use crate::model::{ContinuousStateSpace, DiscreteStateSpace};
 use crate::validate;
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};

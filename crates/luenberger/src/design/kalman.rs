@@ -31,8 +31,8 @@
 use super::lqr::riccati_report;
 use super::riccati::{check_positive_definite, solve, Problem, RiccatiSolution};
 use crate::design::{ObserverDesign, ObserverForm, StateSpace};
-use crate::domain::TimeDomain;
 use crate::error::{Error, Result};
+use crate::model::TimeDomain;
 use crate::validate;
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};

@@ -97,7 +97,7 @@ pub fn lqr_design(
 /// the closed-loop eigenvalues of `closed`, with their eigenvector condition number.
 pub(crate) fn riccati_report(closed: &DMatrix<f64>, sol: &RiccatiSolution) -> Result<PlacementReport> {
     let eig = crate::linalg::eigenvalues_only(closed)?;
-    let kappa = crate::pole_placement::eigenvector_condition(closed)?;
+    let kappa = crate::design::pole_placement::eigenvector_condition(closed)?;
     Ok(PlacementReport {
         requested: eig.clone(),
         achieved: eig,

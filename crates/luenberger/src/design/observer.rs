@@ -9,10 +9,10 @@
 //! Duality: `eig(A − L C) = eig(Aᵀ − Cᵀ Lᵀ)`, so `L = Kᵀ` where `K` places `(Aᵀ, Cᵀ)`
 //! (D. G. Luenberger, "Observers for multivariable systems", IEEE TAC 11(2), 1966).
 
+use crate::design::pole_placement::{place, PlaceOptions, PlacementWarning};
 use crate::design::{ObserverDesign, ObserverForm, StateSpace};
 use crate::error::{Error, Result};
 use crate::model::TimeDomain;
-use crate::pole_placement::{place, PlaceOptions, PlacementWarning};
 use nalgebra::{Complex, DMatrix};
 
 /// Designs an observer gain whose error dynamics have the requested poles.
@@ -23,7 +23,7 @@ use nalgebra::{Complex, DMatrix};
 /// When to use: the deterministic observer of the lesson; pick poles faster than the controller's
 /// (see [`faster_poles`]) or all at zero for a deadbeat discrete observer ([`deadbeat_observer`]).
 /// Unstable requested poles are allowed and warned in the report. The placement method and
-/// tolerances come from `options` (see [`crate::pole_placement::place`]).
+/// tolerances come from `options` (see [`crate::design::pole_placement::place`]).
 ///
 /// # Errors
 /// * [`Error::InvalidArgument`] for the current form on a continuous model;

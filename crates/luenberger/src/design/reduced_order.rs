@@ -15,11 +15,11 @@
 //! ([`observer_gain`]) on that pair, so the report is the same: placed poles matched to the
 //! requested ones, the eigenvector condition number, warnings.
 
+use crate::design::observer::observer_gain;
+use crate::design::pole_placement::PlaceOptions;
 use crate::design::{ObserverForm, PlacementReport, StateSpace};
 use crate::error::{Error, Result};
-use crate::observer::observer_gain;
-use crate::pole_placement::PlaceOptions;
-use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
+use crate::model::{ContinuousStateSpace, DiscreteStateSpace};
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 
@@ -100,7 +100,7 @@ impl ReducedObserverDesign {
 /// * [`Error::UnobservableMode`] when a mode of `A22` that `A12` cannot see (an unobservable
 ///   mode of `(A, C)`) is not among the poles; [`Error::NotObservable`] when `A12 = 0` (no
 ///   unmeasured state is seen at all);
-/// * everything [`observer_gain`] / [`crate::pole_placement::place`] returns for bad poles or
+/// * everything [`observer_gain`] / [`crate::design::pole_placement::place`] returns for bad poles or
 ///   options.
 ///
 /// # Examples

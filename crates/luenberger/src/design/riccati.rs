@@ -50,11 +50,11 @@
 //!   discrete optimal regulator", IEEE TAC 16 (1971).
 //! * R. Byers, "Numerical condition of the algebraic Riccati equation", Contemp. Math. 47 (1985).
 
+use crate::analysis::gramian;
 use crate::design::PlacementWarning;
-use crate::domain::TimeDomain;
 use crate::error::{Error, Result};
-use crate::gramian;
 use crate::linalg;
+use crate::model::TimeDomain;
 use crate::validate;
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};

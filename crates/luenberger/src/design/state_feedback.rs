@@ -1,15 +1,15 @@
 //! State-feedback design `u = −K x` (closed loop `A − B K`) by pole placement.
 
+use crate::design::observer::domain_of;
+use crate::design::pole_placement::{place, PlaceOptions, PlacementWarning};
 use crate::design::{StateFeedbackDesign, StateSpace};
 use crate::error::Result;
-use crate::observer::domain_of;
-use crate::pole_placement::{place, PlaceOptions, PlacementWarning};
 use nalgebra::Complex;
 
 /// Designs `K` with `eig(A − B K) = poles` for a continuous or discrete model.
 ///
 /// Convention: `u = −K x`. When to use: the controller half of an observer-based controller;
-/// pair it with [`crate::observer::observer_gain`] and check the loop with
+/// pair it with [`crate::design::observer::observer_gain`] and check the loop with
 /// [`crate::separation`]. Requested poles outside the stable region are allowed and
 /// warned.
 ///

@@ -25,13 +25,13 @@
 //! steps meet the target.
 
 use super::kalman::{dlqe, NoiseModel};
+use crate::analysis::gramian;
+use crate::design::observer::{error_dynamics, faster_poles, observer_gain};
+use crate::design::pole_placement::PlaceOptions;
 use crate::design::{ObserverDesign, ObserverForm, StateSpace};
-use crate::domain::TimeDomain;
 use crate::error::{Error, Result};
-use crate::gramian;
 use crate::linalg;
-use crate::observer::{error_dynamics, faster_poles, observer_gain};
-use crate::pole_placement::PlaceOptions;
+use crate::model::TimeDomain;
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 

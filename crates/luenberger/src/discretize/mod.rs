@@ -44,7 +44,7 @@ pub use self::noise::*;
 
 use self::expm::expm_block_top;
 use crate::error::{Error, Result};
-use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
+use crate::model::{ContinuousStateSpace, DiscreteStateSpace};
 use crate::validate;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};

@@ -11,7 +11,7 @@
 //! `D₀` the damping, `K₀` the gravity stiffness). For a URDF use `luenberger-robot`.
 
 use crate::error::{Error, Result};
-use crate::state_space::ContinuousStateSpace;
+use crate::model::ContinuousStateSpace;
 use nalgebra::DMatrix;
 use std::fmt;
 use std::str::FromStr;

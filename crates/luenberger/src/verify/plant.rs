@@ -4,7 +4,7 @@
 
 use crate::discretize::{discretize, Method};
 use crate::error::{Error, Result};
-use crate::state_space::{ContinuousStateSpace, DiscreteStateSpace};
+use crate::model::{ContinuousStateSpace, DiscreteStateSpace};
 use nalgebra::{DMatrix, DVector};
 
 /// A plant advanced one control period at a time with its input held (zero-order hold), in raw

@@ -8,10 +8,10 @@ use super::metrics::{
 };
 use super::plant::{check_state, Plant};
 use super::runtime::{runtime, Limits};
+use crate::design::observer::error_dynamics;
 use crate::design::{ObserverDesign, ObserverForm, StateFeedbackDesign};
 use crate::error::{Error, Result};
 use crate::linalg;
-use crate::observer::error_dynamics;
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
@@ -134,8 +134,58 @@ pub struct SimulationReport {
     pub error_norms: Vec<f64>,
     /// Summary metrics.
     pub metrics: Metrics,
-    /// Marginal results (diverged, never settled, …).
-    pub warnings: Vec<String>,
+    /// Marginal results (diverged, never settled).
+    #[serde(with = "crate::warning::serde_list")]
+    pub warnings: Vec<RunWarning>,
+}
+
+/// Something a caller of [`simulate_plant`] should know about a run that is not an error.
+/// `Display` is a sentence; [`RunWarning::kind`] a stable snake_case name (the `kind` of its serde
+/// form, see [`crate::warning`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum RunWarning {
+    /// The plant state left the divergence limit (or stopped being finite); the run stopped and
+    /// the trajectory up to there is kept (see [`RunStatus::Diverged`]).
+    Diverged {
+        /// Periods run.
+        step: usize,
+        /// `‖x‖∞` at that step (`inf` when not finite).
+        #[serde(with = "crate::analysis::non_finite_as_string")]
+        norm: f64,
+        /// [`SimulationOptions::divergence_limit`].
+        limit: f64,
+    },
+    /// The estimation error never fell by [`SETTLING_FACTOR`] and stayed there within the run.
+    NotSettled {
+        /// [`SETTLING_FACTOR`].
+        factor: f64,
+    },
+}
+
+impl RunWarning {
+    /// The stable snake_case name of the variant.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            RunWarning::Diverged { .. } => "diverged",
+            RunWarning::NotSettled { .. } => "not_settled",
+        }
+    }
+}
+
+impl std::fmt::Display for RunWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunWarning::Diverged { step, norm, limit } => write!(
+                f,
+                "the plant state diverged after {step} periods (‖x‖∞ = {norm:e} > {limit:e}); the trajectory up to there is kept"
+            ),
+            RunWarning::NotSettled { factor } => {
+                write!(f, "the estimation error did not fall by {factor:e} and stay there within the run")
+            }
+        }
+    }
 }
 
 /// Runs the observer of `observer` (and the controller `u = u0 − K (x̂ − x0)` of `controller`,
@@ -277,11 +327,7 @@ pub fn simulate_plant(
                 .fold(0.0f64, |a, v| if v.is_finite() { a.max(v.abs()) } else { f64::INFINITY });
         if norm > options.divergence_limit {
             r.status = RunStatus::Diverged { step: k + 1, norm };
-            r.warnings.push(format!(
-                "the plant state diverged after {} periods (‖x‖∞ = {norm:e} > {:e}); the trajectory up to there is kept",
-                k + 1,
-                options.divergence_limit
-            ));
+            r.warnings.push(RunWarning::Diverged { step: k + 1, norm, limit: options.divergence_limit });
             break;
         }
         if let Some(f) = progress.as_mut() {
@@ -292,9 +338,7 @@ pub fn simulate_plant(
     }
     r.metrics = metrics(&r, &pairs, bandwidth, options.rms_from.unwrap_or(steps / 10));
     if r.metrics.settling_steps.is_none() && r.metrics.initial_error > 0.0 {
-        r.warnings.push(format!(
-            "the estimation error did not fall by {SETTLING_FACTOR:e} and stay there within the run"
-        ));
+        r.warnings.push(RunWarning::NotSettled { factor: SETTLING_FACTOR });
     }
     Ok(r)
 }

@@ -34,11 +34,11 @@
 //! # References
 //! Luenberger (1971); the lesson's Problem 3; python-control `test_estimator_iosys` (block matrix).
 
+use crate::design::observer::{domain_of, error_dynamics};
+use crate::design::pole_placement::TimeDomain;
 use crate::design::{ObserverDesign, ObserverForm, StateFeedbackDesign};
 use crate::error::{Error, Result};
 use crate::linalg;
-use crate::observer::{domain_of, error_dynamics};
-use crate::pole_placement::TimeDomain;
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 
@@ -228,7 +228,7 @@ fn separation_of(
     let n_ctrl = expected.len();
     expected.extend(linalg::eigenvalues(&e_dyn)?);
     let eig = linalg::eigenvalues(m)?;
-    let order = crate::pole_placement::match_poles(&expected, &eig);
+    let order = crate::design::pole_placement::match_poles(&expected, &eig);
     let augmented: Vec<Complex<f64>> = order.iter().map(|&i| eig[i]).collect();
     let mismatch: Vec<f64> =
         expected.iter().zip(&augmented).map(|(e, g)| (e - g).norm() / e.norm().max(1.0)).collect();
@@ -240,7 +240,7 @@ fn separation_of(
     // (A partial placement requests fewer poles than there are eigenvalues: the others count once.)
     let mut multiplicity = vec![1usize; expected.len()];
     if requested.len() <= expected.len() {
-        for (j, &i) in crate::pole_placement::match_poles(&requested, &expected).iter().enumerate() {
+        for (j, &i) in crate::design::pole_placement::match_poles(&requested, &expected).iter().enumerate() {
             multiplicity[i] = requested.iter().filter(|&&q| q == requested[j]).count();
         }
     }

@@ -10,7 +10,7 @@
 
 use crate::design::{ObserverDesign, ObserverForm, StateSpace};
 use crate::error::{Error, Result};
-use crate::state_space::DiscreteStateSpace;
+use crate::model::DiscreteStateSpace;
 use crate::validate;
 use nalgebra::{DMatrix, DVector};
 
@@ -162,13 +162,13 @@ fn check_vector(what: &'static str, v: &DVector<f64>, n: usize) -> Result<()> {
 /// # References
 /// D. G. Luenberger, "An introduction to observers", IEEE TAC 16(6), 1971.
 pub fn simulate_reduced_observer(
-    design: &crate::reduced_order::ReducedObserverDesign,
+    design: &crate::design::reduced_order::ReducedObserverDesign,
     x0: &DVector<f64>,
     x2hat0: &DVector<f64>,
     inputs: &[DVector<f64>],
 ) -> Result<ObserverSimulation> {
     let sys = discrete_model(&design.model)?;
-    let p = crate::reduced_order::measured_states(&design.model)?;
+    let p = crate::design::reduced_order::measured_states(&design.model)?;
     let (n, m) = (sys.states(), sys.inputs());
     let q = n - p;
     validate::dims("reduced observer gain", &design.gain, Some(q), Some(p), "unmeasured x measured states")?;

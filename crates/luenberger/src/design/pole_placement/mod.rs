@@ -2,7 +2,7 @@
 //! well that worked.
 //!
 //! Sign convention: state feedback `u = −K x`, closed loop `A − B K`. Observer gains follow by
-//! duality (see [`crate::observer`]).
+//! duality (see [`crate::design::observer`]).
 //!
 //! The methods ([`PlacementMethod`]):
 //! * **Robust** ([`robust`]): eigenstructure assignment in the Kautsky–Nichols–Van Dooren /
@@ -379,7 +379,7 @@ pub(crate) struct MethodOutcome {
 /// Convention: `u = −K x`, closed loop `A − B K`; `K` is `m x n`.
 ///
 /// When to use: state-feedback design directly, or observer design through
-/// [`crate::observer::observer_gain`] (duality). The default [`PlaceOptions`] (method `Auto`)
+/// [`crate::design::observer::observer_gain`] (duality). The default [`PlaceOptions`] (method `Auto`)
 /// suits almost every problem: Robust minimizes the eigenvector condition number, Schur takes over
 /// when a pole is repeated more than rank(B) times. Use `partial` with the Schur method to move
 /// only the eigenvalues beyond a threshold.

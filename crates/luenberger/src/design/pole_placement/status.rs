@@ -5,7 +5,7 @@
 
 use super::{format_pole, format_poles};
 use crate::design::ObserverForm;
-use crate::domain::TimeDomain;
+use crate::model::TimeDomain;
 use nalgebra::Complex;
 use serde::{Deserialize, Serialize};
 use std::fmt;
