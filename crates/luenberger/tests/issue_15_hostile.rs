@@ -7,8 +7,8 @@ use luenberger::analysis::{
 use luenberger::AnalysisWarning;
 use luenberger::TimeDomain;
 use luenberger::{
-    faster_poles, observer_gain, place, Complex, ContinuousStateSpace, DMatrix, Error, Model, ObserverForm,
-    PlaceOptions,
+    faster_poles, observer_gain, place, Complex, ContinuousStateSpace, DMatrix, DiscreteStateSpace, Error,
+    Model, ObserverForm, PlaceOptions,
 };
 use nalgebra::dmatrix;
 
@@ -230,4 +230,50 @@ fn infinite_report_numbers_are_explicit_in_json() {
     let back: luenberger::PairReport = serde_json::from_str(&json).unwrap();
     assert_eq!(back.matrix_rank.condition, f64::INFINITY);
     assert_eq!(back.min_mode_sigma, r.min_mode_sigma);
+}
+
+/// Inputs the fuzz targets found (`fuzz/`, issue 15), each reduced to its matrices.
+#[test]
+fn fuzz_findings_are_finite_or_typed() {
+    let max = f64::MAX;
+    let opts = AnalysisOptions::default();
+    // `observability`: A = f64::MAX·I. ‖A‖_F is beyond f64 while A's entries are not; the PBH and
+    // stability tolerances were `rel · ‖A‖_F` = inf. Now the report's numbers are finite, or the
+    // overflow is an error.
+    let a = DMatrix::from_diagonal_element(7, 7, max);
+    for c in [DMatrix::zeros(1, 7), DMatrix::from_element(1, 7, 1.0)] {
+        let m = Model::Continuous(sys(a.clone(), DMatrix::from_element(7, 1, 1.0), c));
+        match observability(&m, &opts) {
+            Ok(r) => {
+                assert!(r.modes.iter().all(|m| m.tolerance.is_finite() && m.sigma_min.is_finite()), "{r:?}");
+                assert!(r.stability_tolerance.is_finite(), "{r:?}");
+            }
+            Err(e) => {
+                assert!(matches!(e, Error::Overflow { .. } | Error::NonFiniteIntermediate { .. }), "{e}")
+            }
+        }
+    }
+    // `observability`: controllability of (ones(2, 2), B) with an entry f64::MAX in B. The Kalman
+    // matrix's σ_max is beyond f64; its rank was decided against tolerance = inf (rank 0).
+    let b = dmatrix![1.0, 1.0, 1.0, -2.7884744622880273e183, -1.0; 5e-324, max, 1.0, 1.0, 1.0];
+    let s = DiscreteStateSpace::new(DMatrix::from_element(2, 2, 1.0), b, DMatrix::zeros(5, 2), None, 0.01)
+        .unwrap();
+    let e = controllability(&Model::Discrete(s), &opts).unwrap_err();
+    assert!(matches!(e, Error::Overflow { .. }) && e.to_string().contains("Kalman matrix"), "{e}");
+    // `observability`: ‖A‖_F beyond f64 made the Kalman time scale inf (reported as a number).
+    let a = dmatrix![max, -1.0; 1.0, max];
+    let s = sys(a, DMatrix::zeros(2, 1), dmatrix![6.530191663593343e134, 3.928362310600826e-220]);
+    match observability(&s, &opts) {
+        Ok(r) => assert!(r.kalman_time_scale.is_finite(), "{r:?}"),
+        Err(e) => assert!(matches!(e, Error::Overflow { .. }), "{e}"),
+    }
+    // `observer_gain`: poles −1.55e41 (triple) with C ≈ −1e-155: every gain entry is finite but the
+    // gain's norm was inf in the report. A gain beyond f64 is an overflow error.
+    let c = DMatrix::from_fn(3, 3, |i, j| if i <= j { -9.645000023212454e-156 } else { 0.0 });
+    let m = Model::Continuous(sys(DMatrix::zeros(3, 3), DMatrix::from_element(3, 1, 1.0), c));
+    let poles = real(&[-1.5516875931594794e41; 3]);
+    match observer_gain(&m, &poles, ObserverForm::Predictor, &PlaceOptions::default()) {
+        Ok(d) => assert!(d.report.gain_norm.is_finite() && d.gain.iter().all(|x| x.is_finite()), "{d:?}"),
+        Err(e) => assert!(matches!(e, Error::Overflow { .. } | Error::NonFiniteIntermediate { .. }), "{e}"),
+    }
 }

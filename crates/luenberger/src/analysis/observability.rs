@@ -432,10 +432,23 @@ fn kalman_singular_values(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<(Vec<f64
         None => {
             let fro = linalg::frobenius(a.iter());
             let sigma = 2f64.powi(fro.log2().ceil() as i32);
+            // ‖A‖_F itself beyond f64 (entries near f64::MAX): no finite time scale exists.
+            if !sigma.is_finite() {
+                return Err(Error::Overflow {
+                    what: "the time scale of the Kalman matrix (‖A‖ is beyond the range of f64)",
+                });
+            }
             (attempt(sigma).ok_or(Error::NonFiniteIntermediate { stage: "observability matrix" })?, sigma)
         }
     };
-    let sv = linalg::singular_values(&acc)?.into_iter().map(|s| s / c_scale).collect();
+    let sv: Vec<f64> = linalg::singular_values(&acc)?.into_iter().map(|s| s / c_scale).collect();
+    // C (or B) near f64::MAX: the singular values in the user's units are beyond f64, and a rank
+    // decided against an inf tolerance would be 0 (issue 15, the `observability` fuzz target).
+    if sv.iter().any(|s| !s.is_finite()) {
+        return Err(Error::Overflow {
+            what: "the singular values of the Kalman matrix (obsv(A, C) or ctrb(A, B))",
+        });
+    }
     Ok((sv, sigma))
 }
 
@@ -559,13 +572,14 @@ pub fn pbh_modes(
     stability_margin: f64,
 ) -> Result<Vec<ModeReport>> {
     check_pair(a, "C", c, false)?;
-    let scale = linalg::frobenius(a.iter().chain(c.iter()));
+    // `rel · (‖[A; C]‖_F + |λ|)`, summed term by term: the norm alone may overflow.
+    let scaled = linalg::scaled_frobenius(DEFAULT_RELATIVE_TOLERANCE, a.iter().chain(c.iter()));
     let eigenvalues = linalg::eigenvalues(a)?;
     eigenvalues
         .into_iter()
         .map(|lambda| {
             let sigma_min = linalg::pbh_sigma_min(a, c, lambda)?;
-            let tol = tolerance.unwrap_or_else(|| DEFAULT_RELATIVE_TOLERANCE * (scale + lambda.norm()));
+            let tol = tolerance.unwrap_or_else(|| scaled + (lambda * DEFAULT_RELATIVE_TOLERANCE).norm());
             Ok(ModeReport {
                 eigenvalue: lambda,
                 sigma_min,
@@ -767,9 +781,9 @@ fn analyze_pair(
     };
     let (kalman_sv, kalman_time_scale) = kalman_singular_values(a, c)?;
     let matrix_rank = rank_report_of(kalman_sv, n * c.nrows(), n, n, opts.rank_tolerance)?;
-    let stability_tolerance = opts
-        .stability_tolerance
-        .unwrap_or_else(|| DEFAULT_RELATIVE_TOLERANCE * linalg::frobenius(a.iter()).max(1.0));
+    let stability_tolerance = opts.stability_tolerance.unwrap_or_else(|| {
+        linalg::scaled_frobenius(DEFAULT_RELATIVE_TOLERANCE, a.iter()).max(DEFAULT_RELATIVE_TOLERANCE)
+    });
     let effective_margin = opts.stability_margin + stability_tolerance;
     let modes = pbh_modes(a, c, domain, opts.pbh_tolerance, effective_margin)?;
     // Observability of (A, C) is that of (αA, γC) for any α, γ ≠ 0. With the default tolerance the

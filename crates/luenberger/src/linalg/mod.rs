@@ -212,6 +212,19 @@ pub fn frobenius<'a>(entries: impl Iterator<Item = &'a f64> + Clone) -> f64 {
     }
 }
 
+/// `factor · ‖entries‖_F` (a relative tolerance, `factor` ≤ 1) without forming the norm when it
+/// would overflow: entries of `f64::MAX` have a norm beyond f64 but a tolerance of `1e-8` times
+/// it is representable, and a tolerance must not be inf for finite input (issue 15, found by the
+/// `observability` fuzz target). Non-finite entries give a non-finite result.
+pub fn scaled_frobenius<'a>(factor: f64, entries: impl Iterator<Item = &'a f64> + Clone) -> f64 {
+    let max_abs = entries.clone().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if !max_abs.is_finite() {
+        return max_abs;
+    }
+    let s = decomposition_scale(max_abs);
+    entries.map(|x| (x * s) * (x * s)).sum::<f64>().sqrt() * factor / s
+}
+
 /// Reciprocal condition estimate `σ_min / σ_max` of a matrix, for [`Error::Singular`]: 0 for an
 /// exactly singular (or zero, or empty) matrix, and also 0 when the estimate itself cannot be
 /// computed (a non-finite entry, an SVD that does not converge): the matrix is then unusable anyway.

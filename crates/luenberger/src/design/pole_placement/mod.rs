@@ -547,12 +547,18 @@ fn build_report(
             threshold: options.condition_warning,
         });
     }
+    // A gain whose norm is beyond f64 is no usable answer (issue 15, the `observer_gain` fuzz
+    // target); below that, the norm is computed without overflowing on the way.
+    let gain_norm = linalg::frobenius(k.iter());
+    if !gain_norm.is_finite() {
+        return Err(Error::Overflow { what: "the gain (its norm is beyond the range of f64)" });
+    }
     Ok(PlacementReport {
         requested: poles.to_vec(),
         achieved,
         max_relative_pole_error: max_err,
         eigenvector_condition: kappa,
-        gain_norm: k.norm(),
+        gain_norm,
         iterations: meta.iterations,
         method,
         status: PlacementStatus::from_warnings(&warnings),
