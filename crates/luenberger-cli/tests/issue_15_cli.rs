@@ -179,3 +179,30 @@ fn misleading_messages() {
     let (_, _, err) = run(&["design", p.to_str().unwrap()]);
     assert!(err.contains("output matrix is zero") && !err.contains("rank(B)"), "{err}");
 }
+
+#[test]
+fn overflowing_operating_points_and_discretizations_name_their_cause() {
+    // qd0 = [1e200]*7 on the Panda: the Coriolis terms overflow. The error names qd0, not
+    // "matrix A ... NaN at (7, 0)".
+    let panda = root().join("crates/luenberger-robot/tests/data/robots/panda.urdf");
+    let text = format!(
+        "[model]\nkind = \"urdf\"\npath = \"{}\"\njoints = [\"panda_joint1\", \"panda_joint2\", \"panda_joint3\", \"panda_joint4\", \"panda_joint5\", \"panda_joint6\", \"panda_joint7\"]\nlock = {{ panda_finger_joint1 = 0.0 }}\nq0 = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0]\nqd0 = [1e200, 1e200, 1e200, 1e200, 1e200, 1e200, 1e200]\n",
+        panda.display()
+    );
+    let p = write("qd0_overflow.toml", &text);
+    let (code, _, err) = run(&["analyze", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("field `model.qd0`") && err.contains("overflow"), "{err}");
+    assert!(!err.contains("matrix A") && !err.contains("NaN"), "{err}");
+    // Forward Euler with A·Ts beyond f64: the discretization overflowed, not "matrix A has a
+    // non-finite entry".
+    let text = "[model]\nkind = \"matrices\"\nA = [[1e300]]\nB = [[1.0]]\nC = [[1.0]]\n[discretize]\nts = 1e10\nmethod = \"euler\"\n";
+    let p = write("euler_overflow.toml", text);
+    let (code, _, err) = run(&["discretize", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("forward Euler") && err.contains("overflowed") && err.contains("discretize.ts"),
+        "{err}"
+    );
+    assert!(!err.contains("non-finite entry"), "{err}");
+}
