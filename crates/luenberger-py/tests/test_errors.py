@@ -101,3 +101,21 @@ def test_inputs_are_not_modified():
     luenberger.c2d(A, B, dt=0.1)
     np.testing.assert_array_equal(A, A0)
     np.testing.assert_array_equal(B, B0)
+
+
+def test_non_finite_results_are_errors_or_documented_inf():
+    """Issue #15 item 7: a result that overflows is a LuenbergerError, never an inf returned as
+    success; a report number that is legitimately infinite arrives as float('inf'), not None."""
+    # The Kalman matrix of entries near 1e200 overflows.
+    with pytest.raises(LuenbergerError):
+        luenberger.ctrb([[0.0, 1e200], [0.0, 0.0]], [[0.0], [1e200]])
+    # A speed factor that maps a pole to -inf.
+    with pytest.raises(LuenbergerError):
+        luenberger.faster_poles([-10.0], 1e308)
+    # A pair whose PBH margin tolerance is finite but whose eigenvalues are huge: every number in
+    # the report is a float (finite or inf), none is None.
+    r = luenberger.observability(np.diag([1e200, 2e200, 3e200]), np.ones((1, 3)))
+    for m in r.modes:
+        for key in ("sigma_min", "tolerance"):
+            value = m[key] if isinstance(m, dict) else getattr(m, key)
+            assert isinstance(value, float), (key, value)

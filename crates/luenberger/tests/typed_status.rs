@@ -94,3 +94,21 @@ fn analysis_status_is_ambiguous_when_the_rank_tests_disagree() {
         .iter()
         .all(|w| w["kind"].is_string() && w["message"].is_string()));
 }
+
+#[test]
+fn an_infinite_eigenvector_condition_is_the_string_inf_in_json_not_null() {
+    // A report whose κ₂(X) is infinite, as for a defective closed loop (a double pole on a
+    // single-input pair is a Jordan block); set explicitly so the test does not depend on how
+    // close to inf the computed estimate lands.
+    let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+    let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+    let (_, mut report) = place(&a, &b, &real(&[-1.0, -1.0]), &PlaceOptions::default()).unwrap();
+    report.eigenvector_condition = f64::INFINITY;
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["eigenvector_condition"], "inf");
+    let back: PlacementReport = serde_json::from_value(json).unwrap();
+    assert_eq!(back.eigenvector_condition, f64::INFINITY);
+    // A finite value stays a JSON number.
+    report.eigenvector_condition = 2.5;
+    assert_eq!(serde_json::to_value(&report).unwrap()["eigenvector_condition"], 2.5);
+}

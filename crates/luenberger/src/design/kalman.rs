@@ -32,6 +32,7 @@ use super::lqr::riccati_report;
 use super::riccati::{check_positive_definite, solve, Problem, RiccatiSolution};
 use crate::design::{ObserverDesign, ObserverForm, StateSpace};
 use crate::error::{Error, Result};
+use crate::linalg;
 use crate::model::TimeDomain;
 use crate::validate;
 use nalgebra::{Complex, DMatrix};
@@ -320,6 +321,6 @@ fn observer(
         ObserverForm::Current => (DMatrix::identity(a.nrows(), a.nrows()) - &gain * c) * a,
     };
     let mut report = riccati_report(&closed, sol)?;
-    report.gain_norm = gain.norm();
+    report.gain_norm = linalg::frobenius(gain.iter());
     Ok(ObserverDesign { gain, form, model: model.clone(), report })
 }

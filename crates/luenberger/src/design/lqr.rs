@@ -15,6 +15,7 @@
 use super::riccati::{care, dare, RiccatiSolution};
 use crate::design::{PlacementMethod, PlacementReport, StateFeedbackDesign, StateSpace};
 use crate::error::Result;
+use crate::linalg;
 use nalgebra::DMatrix;
 
 /// Continuous LQR: the CARE solution and gain for `(A, B, Q, R, S)`.
@@ -103,7 +104,7 @@ pub(crate) fn riccati_report(closed: &DMatrix<f64>, sol: &RiccatiSolution) -> Re
         achieved: eig,
         max_relative_pole_error: 0.0,
         eigenvector_condition: kappa,
-        gain_norm: sol.gain.norm(),
+        gain_norm: linalg::frobenius(sol.gain.iter()),
         iterations: sol.iterations,
         method: PlacementMethod::Riccati,
         status: crate::design::PlacementStatus::from_warnings(&sol.warnings),

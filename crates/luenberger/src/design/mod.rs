@@ -109,8 +109,12 @@ pub struct PlacementReport {
     /// `max_j |c_j(achieved) − c_j(requested)| / (C(k, j) max(1, |λ̄|)^j)`. The eigenvalues of a
     /// Jordan block are only computable to about `eps^(1/k)`, its characteristic polynomial to
     /// working precision.
+    #[serde(with = "crate::analysis::non_finite_as_string")]
     pub max_relative_pole_error: f64,
     /// Condition number κ₂(X) of the closed-loop eigenvector matrix (robustness; 1 is ideal).
+    /// `inf` for a defective closed loop (in JSON the string `"inf"`, see
+    /// [`crate::analysis::non_finite_as_string`]).
+    #[serde(with = "crate::analysis::non_finite_as_string")]
     pub eigenvector_condition: f64,
     /// Frobenius norm of the gain.
     pub gain_norm: f64,

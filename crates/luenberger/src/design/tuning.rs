@@ -340,6 +340,6 @@ fn point(
         steps_to_converge: steps_to_converge(&e, options.tolerance, options.max_steps),
         velocity_rms: analysis.velocity_rms,
         rms: analysis.rms,
-        gain_norm: design.gain.norm(),
+        gain_norm: linalg::frobenius(design.gain.iter()),
     })
 }
