@@ -237,6 +237,74 @@ fn infinite_report_numbers_are_explicit_in_json() {
 fn fuzz_findings_are_finite_or_typed() {
     let max = f64::MAX;
     let opts = AnalysisOptions::default();
+    // `place` (fuzz/artifacts, CI fuzz run of session 12): B with entries 1.25e-243 next to
+    // 3.0e296. After the power-of-two scaling the small entries' squares underflow and nalgebra's
+    // SVD panicked ("Singular value was NaN"). Negligible entries are now zeroed first.
+    let t = 1.2499999999999994e-243;
+    let h = 3.0135153699541016e296;
+    #[rustfmt::skip]
+    let b = DMatrix::from_row_slice(6, 5, &[
+        t, h, t, t, t,
+        0.0, t, t, t, t,
+        0.0, 0.0, t, t, 1.2500000000000003e136,
+        0.0, 0.0, 0.0, t, h,
+        0.0, 0.0, 0.0, 0.0, t,
+        0.0, 0.0, 0.0, 0.0, 0.0,
+    ]);
+    let a = DMatrix::from_diagonal_element(6, 6, 19.25);
+    let poles: Vec<Complex<f64>> = (1..=6).map(|k| Complex::new(-1e-23 * f64::from(k), 0.0)).collect();
+    match place(&a, &b, &poles, &PlaceOptions::default()) {
+        Ok((k, r)) => {
+            assert!(k.iter().all(|x| x.is_finite()) && r.max_relative_pole_error.is_finite(), "{r:?}")
+        }
+        Err(e) => assert!(
+            !matches!(e, Error::InvalidArgument { .. }) || e.to_string().contains("uncontrollable"),
+            "{e}"
+        ),
+    }
+    // `controllability` (same run, later): A = 0, B = s·I with s near f64::MAX. ‖B‖_F is beyond
+    // f64, so the staircase's unit scaling was skipped and it decided every rank against an
+    // infinite tolerance: "not controllable", a wrong verdict. With s = f64::MAX the PBH margin
+    // itself overflows (an error); with s = 1.5e308 the margins are finite and the verdict is
+    // controllable.
+    for (s, must_answer) in [(max, false), (1.5e308, true)] {
+        let m = StateSpace::Continuous(sys(
+            DMatrix::zeros(3, 3),
+            DMatrix::from_diagonal_element(3, 3, s),
+            DMatrix::zeros(1, 3),
+        ));
+        match controllability(&m, &opts) {
+            Ok(r) => assert!(r.holds && r.modes.iter().all(|m| m.sigma_min.is_finite()), "{r:?}"),
+            Err(e) => {
+                assert!(!must_answer, "{e}");
+                assert!(matches!(e, Error::Overflow { .. }), "{e}")
+            }
+        }
+    }
+    // `controllability` (same run): a companion-like A whose last column is f64::MAX has an
+    // eigenvalue that overflows to inf; the report listed a mode at infinity as a success.
+    let mut a = DMatrix::zeros(4, 4);
+    for i in 1..4 {
+        a[(i, i - 1)] = 1.0;
+    }
+    for i in 0..4 {
+        a[(i, 3)] = max;
+    }
+    let m = StateSpace::Continuous(sys(a, DMatrix::zeros(4, 3), DMatrix::zeros(3, 4)));
+    // The same pair in the observability form (C = 0): the staircase's hidden modes, scaled back
+    // from the unit-size pair, overflowed to inf.
+    for r in [controllability(&m, &opts), observability(&m, &opts)] {
+        match r {
+            Ok(r) => assert!(
+                r.modes.iter().all(|m| m.eigenvalue.re.is_finite() && m.tolerance.is_finite())
+                    && r.hidden_modes.iter().all(|z| z.re.is_finite() && z.im.is_finite()),
+                "{r:?}"
+            ),
+            Err(e) => {
+                assert!(matches!(e, Error::Overflow { .. } | Error::NonFiniteIntermediate { .. }), "{e}")
+            }
+        }
+    }
     // `observability`: A = f64::MAX·I. ‖A‖_F is beyond f64 while A's entries are not; the PBH and
     // stability tolerances were `rel · ‖A‖_F` = inf. Now the report's numbers are finite, or the
     // overflow is an error.

@@ -597,7 +597,19 @@ pub fn pbh_modes(
     let scaled = linalg::scaled_frobenius(DEFAULT_RELATIVE_TOLERANCE, a.iter().chain(c.iter()));
     let form = linalg::pbh::PbhForm::new(a, c)?;
     let eigenvalues = form.eigenvalues()?;
+    // Entries near the top of the range of f64 can give an eigenvalue that overflows although
+    // every input is finite (found by fuzzing): an error, not a mode at infinity.
+    if eigenvalues.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        return Err(Error::NonFiniteIntermediate { stage: "eigenvalues of A for the PBH test" });
+    }
     let sigmas = form.sigma_mins(&eigenvalues);
+    // A margin beyond f64 (entries near `f64::MAX` in B or C, found by fuzzing) is not a number
+    // the report can carry: the overflow is an error, as for the Kalman matrix.
+    if sigmas.iter().any(|s| !s.is_finite()) {
+        return Err(Error::Overflow {
+            what: "PBH margins σ_min([λI − A; C]) (entries near the range of f64)",
+        });
+    }
     eigenvalues
         .into_iter()
         .zip(sigmas)
@@ -823,7 +835,14 @@ fn analyze_pair(
     let order = stair.order;
     let hidden_modes = if order < n {
         let a22 = stair.a.view((order, order), (n - order, n - order)).into_owned();
-        linalg::eigenvalues(&a22)?.into_iter().map(|l| l / alpha).collect()
+        let modes: Vec<Complex<f64>> = linalg::eigenvalues(&a22)?.into_iter().map(|l| l / alpha).collect();
+        // Undoing the unit scaling can overflow for entries near `f64::MAX` (found by fuzzing).
+        if modes.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+            return Err(Error::NonFiniteIntermediate {
+                stage: "eigenvalues of the hidden part of the staircase form",
+            });
+        }
+        modes
     } else {
         Vec::new()
     };
@@ -892,14 +911,22 @@ fn analyze_pair(
 /// decompositions rescale what remains).
 const UNIT_SCALE_MAX_EXPONENT: i32 = 1000;
 
-/// The power of two `2^k` with `‖2^k m‖_F` in `[1, 2)`; 1 for a zero matrix. Exact scaling.
+/// The power of two `2^k` with `‖2^k m‖_F` in `[1, 2)`; 1 for a zero matrix. Exact scaling. When
+/// `‖m‖_F` itself is beyond f64 (entries near `f64::MAX`, found by fuzzing: the pair was then
+/// decided unscaled against an infinite tolerance, every rank 0), `k` comes from the largest
+/// entry and the entry count instead, so that `‖2^k m‖_F < 1`.
 fn unit_scale(m: &DMatrix<f64>) -> f64 {
     let f = linalg::frobenius(m.iter());
-    if f > 0.0 && f.is_finite() {
-        2f64.powi((-f.log2().floor() as i32).clamp(-UNIT_SCALE_MAX_EXPONENT, UNIT_SCALE_MAX_EXPONENT))
+    let k = if f > 0.0 && f.is_finite() {
+        -f.log2().floor() as i32
+    } else if f.is_infinite() {
+        let max_abs = m.iter().fold(0.0_f64, |acc, x| acc.max(x.abs()));
+        let count_bits = (m.len() as f64).sqrt().log2().ceil() as i32;
+        -(max_abs.log2().floor() as i32 + count_bits + 1)
     } else {
-        1.0
-    }
+        return 1.0;
+    };
+    2f64.powi(k.clamp(-UNIT_SCALE_MAX_EXPONENT, UNIT_SCALE_MAX_EXPONENT))
 }
 
 /// An orthogonal staircase (Kalman) decomposition.

@@ -43,6 +43,27 @@ pub fn decomposition_scale(max_abs: f64) -> f64 {
     2f64.powi(-e.clamp(-1000, 1000))
 }
 
+/// Entries below `2^-NEGLIGIBLE_EXPONENT` times the largest entry are set to zero before a
+/// decomposition (after the power-of-two scaling). Such an entry changes no singular value or
+/// eigenvalue by more than `2^-200 ≈ 6e-61` of the matrix norm, far below rounding (`eps ≈ 2e-16`),
+/// but squares of entries that small underflow: nalgebra's Householder and Givens steps then
+/// divide a zero norm by zero (a fuzzed `B` with entries `1e-243` next to `3e296` made its SVD
+/// panic on a NaN singular value).
+pub const NEGLIGIBLE_EXPONENT: i32 = 200;
+
+/// `m · s` (a power of two, see [`decomposition_scale`]) with the negligible entries set to zero
+/// (see [`NEGLIGIBLE_EXPONENT`]); `max_abs` is the largest entry magnitude of `m`.
+fn prepared<T: ComplexField<RealField = f64>>(m: DMatrix<T>, s: f64, max_abs: f64) -> DMatrix<T> {
+    let mut work = if s == 1.0 { m } else { m * T::from_real(s) };
+    let tiny = max_abs * s * 2f64.powi(-NEGLIGIBLE_EXPONENT);
+    for x in work.iter_mut() {
+        if x.clone().abs() < tiny {
+            *x = T::zero();
+        }
+    }
+    work
+}
+
 /// Fails with [`Error::NonFiniteIntermediate`] unless every entry is finite; returns the largest
 /// entry magnitude.
 fn finite_max_abs<T: ComplexField<RealField = f64>>(stage: &'static str, m: &DMatrix<T>) -> Result<f64> {
@@ -94,7 +115,7 @@ pub fn svd<T: ComplexField<RealField = f64>>(
     let s = decomposition_scale(max_abs);
     let bound = schur_iteration_bound(m.nrows().max(m.ncols()));
     let fail = Error::NoConvergence { algorithm: stage, iterations: bound };
-    let work = if s == 1.0 { m } else { m * T::from_real(s) };
+    let work = prepared(m, s, max_abs);
     let mut svd = SVD::try_new(work, compute_u, compute_v, f64::EPSILON, bound).ok_or(fail.clone())?;
     if (compute_u && svd.u.is_none()) || (compute_v && svd.v_t.is_none()) {
         return Err(fail);
@@ -135,7 +156,7 @@ fn guarded_schur<T: ComplexField<RealField = f64>>(
     let max_abs = finite_max_abs(stage, a)?;
     let s = decomposition_scale(max_abs);
     let bound = schur_iteration_bound(a.nrows());
-    let work = if s == 1.0 { a.clone() } else { a * T::from_real(s) };
+    let work = prepared(a.clone(), s, max_abs);
     let (q, t) = Schur::try_new(work, f64::EPSILON, bound)
         .map(Schur::unpack)
         .ok_or(Error::NoConvergence { algorithm: stage, iterations: bound })?;
@@ -158,7 +179,7 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
     let max_abs = finite_max_abs(stage, a)?;
     let s = decomposition_scale(max_abs);
     let bound = schur_iteration_bound(a.nrows());
-    let work = if s == 1.0 { a.clone() } else { a * s };
+    let work = prepared(a.clone(), s, max_abs);
     let schur = Schur::try_new(work, f64::EPSILON, bound)
         .ok_or(Error::NoConvergence { algorithm: stage, iterations: bound })?;
     let ev: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().map(|z| z / s).collect();
