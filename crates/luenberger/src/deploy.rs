@@ -17,9 +17,10 @@
 //! `reinitialize(y)` sets `x̂ − x0 = C⁺ (y − y0)`: for `C = [I 0]` the positions are set and the
 //! velocities zeroed.
 
-use crate::design::{ObserverDesign, ObserverForm, StateFeedbackDesign, StateSpace};
+use crate::design::{ObserverDesign, ObserverForm, StateFeedbackDesign};
 use crate::error::{Error, Result};
 use crate::model::DiscreteStateSpace;
+use crate::model::StateSpace;
 use crate::validate;
 use luenberger_runtime::{
     DynInputLimits, DynModel, DynObserver, DynObserverController, DynOperatingPoint, InputLimits,

@@ -30,9 +30,10 @@
 
 use super::lqr::riccati_report;
 use super::riccati::{check_positive_definite, solve, Problem, RiccatiSolution};
-use crate::design::{ObserverDesign, ObserverForm, StateSpace};
+use crate::design::{ObserverDesign, ObserverForm};
 use crate::error::{Error, Result};
 use crate::linalg;
+use crate::model::StateSpace;
 use crate::model::TimeDomain;
 use crate::validate;
 use nalgebra::{Complex, DMatrix};

@@ -13,9 +13,10 @@
 //! [`StateFeedbackDesign`] for the rest of the toolkit (separation check, deployment).
 
 use super::riccati::{care, dare, RiccatiSolution};
-use crate::design::{PlacementMethod, PlacementReport, StateFeedbackDesign, StateSpace};
+use crate::design::{PlacementMethod, PlacementReport, StateFeedbackDesign};
 use crate::error::Result;
 use crate::linalg;
+use crate::model::StateSpace;
 use nalgebra::DMatrix;
 
 /// Continuous LQR: the CARE solution and gain for `(A, B, Q, R, S)`.

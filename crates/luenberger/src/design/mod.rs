@@ -22,7 +22,7 @@ pub use self::riccati::*;
 pub use self::state_feedback::*;
 pub use self::tuning::*;
 
-pub(crate) use crate::model::StateSpace;
+use crate::model::StateSpace;
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 

@@ -10,8 +10,9 @@
 //! (D. G. Luenberger, "Observers for multivariable systems", IEEE TAC 11(2), 1966).
 
 use crate::design::pole_placement::{place, PlaceOptions, PlacementWarning};
-use crate::design::{ObserverDesign, ObserverForm, StateSpace};
+use crate::design::{ObserverDesign, ObserverForm};
 use crate::error::{Error, Result};
+use crate::model::StateSpace;
 use crate::model::TimeDomain;
 use nalgebra::{Complex, DMatrix};
 

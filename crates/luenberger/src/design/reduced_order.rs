@@ -17,8 +17,9 @@
 
 use crate::design::observer::observer_gain;
 use crate::design::pole_placement::PlaceOptions;
-use crate::design::{ObserverForm, PlacementReport, StateSpace};
+use crate::design::{ObserverForm, PlacementReport};
 use crate::error::{Error, Result};
+use crate::model::StateSpace;
 use crate::model::{ContinuousStateSpace, DiscreteStateSpace};
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};

@@ -2,8 +2,9 @@
 
 use crate::design::observer::domain_of;
 use crate::design::pole_placement::{place, PlaceOptions, PlacementWarning};
-use crate::design::{StateFeedbackDesign, StateSpace};
+use crate::design::StateFeedbackDesign;
 use crate::error::Result;
+use crate::model::StateSpace;
 use nalgebra::Complex;
 
 /// Designs `K` with `eig(A − B K) = poles` for a continuous or discrete model.

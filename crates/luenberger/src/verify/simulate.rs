@@ -8,9 +8,10 @@
 //! the same linear model: `x[k+1] = x0 + Ad (x[k] − x0) + Bd (u[k] − u0) + w`,
 //! `y[k] = y0 + C (x[k] − x0) + D (u[k] − u0)`.
 
-use crate::design::{ObserverDesign, ObserverForm, StateSpace};
+use crate::design::{ObserverDesign, ObserverForm};
 use crate::error::{Error, Result};
 use crate::model::DiscreteStateSpace;
+use crate::model::StateSpace;
 use crate::validate;
 use nalgebra::{DMatrix, DVector};
 
