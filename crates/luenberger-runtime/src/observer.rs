@@ -175,7 +175,7 @@ impl<T: Scalar, const NX: usize, const NU: usize, const NY: usize> Observer<T, N
     /// See the type's documentation for the equations of each form and the crate's for the
     /// fault policy; the status says whether `y` was used.
     // Always inlined: the caller's loop then branches on the form once and keeps the estimate in
-    // registers (4.8 ns instead of 7.5 ns per 2-DOF f64 step here, docs/performance.md).
+    // registers (figures in docs/performance.md, "Runtime step").
     #[inline(always)]
     pub fn update(&mut self, y: &[T; NY], u: &[T; NU]) -> StepStatus {
         scratch!(w, T, NX, NU, NY);

@@ -25,8 +25,8 @@
 //! columns from different frequencies). So the starting columns spread over all the input
 //! directions. The plain sum of the basis vectors (as scipy's YT starts) gives nearly parallel
 //! columns when the subspaces are close to each other, as they are for a discretized model
-//! (`A ≈ I`): for the Panda observer problem (n = 14) that start has `κ_F ≈ 1e19` and takes
-//! 15–19 sweeps, this one starts at `κ_F ≈ 3.6e3`, next to the optimum, and takes 2.
+//! (`A ≈ I`), which this start avoids (`docs/performance.md`, "Pole placement", has the figures
+//! for the Panda observer problem).
 //!
 //! Over-relaxation: the cyclic coordinate ascent converges linearly and slowly once the columns
 //! interact strongly (n ≳ 30). Each column step therefore moves to `(1 + ω) x* − ω x_old`
@@ -46,7 +46,7 @@
 //! * `Y = X_r⁻¹` is kept transposed (row k of `Y` contiguous) and updated by Sherman–Morrison (real
 //!   pole) and a rank-2 Woodbury step (pair), O(n²) per column with no allocation; it is
 //!   recomputed by LU after the first sweeps to stop drift, then every 4 and every 16 sweeps while
-//!   the measured drift stays negligible (at n = 14 one refresh costs half a sweep to a sweep).
+//!   the measured drift stays negligible.
 //! * Columns of `X_r`, rows of `Y`, the bases and the work vectors are zero-padded to a multiple
 //!   of 4 entries and stored as 4-lane vectors (`wide::f64x4`), so every dot product and update
 //!   is whole vector operations; for n ≤ 16 the sweep is compiled once per padded length and fully
@@ -77,9 +77,8 @@ type C64 = Complex<f64>;
 
 const ZERO: C64 = Complex { re: 0.0, im: 0.0 };
 const ONE: C64 = Complex { re: 1.0, im: 0.0 };
-/// Over-relaxation factor ω of the column steps (see the module docs). Chosen on the random
-/// sweeps of `tests/placement_random_sweep.rs`: ω = 0.8 reaches the κ(X) of 20–30 plain sweeps
-/// in about 10 (n ≤ 30) and beats scipy's YT median at n = 50..100 within 30 sweeps.
+/// Over-relaxation factor ω of the column steps (see the module docs), chosen on the random
+/// sweeps of `tests/placement_random_sweep.rs` (figures in `docs/performance.md`).
 const OVER_RELAXATION: f64 = 0.8;
 /// The iteration also stops after this many consecutive sweeps in which the best `κ_F(X)` did not
 /// improve by more than the relative tolerance (see the module docs).
@@ -247,8 +246,8 @@ pub(crate) fn place_robust(
     // When the last measured drift of the updated inverse was negligible (the refresh interval
     // has grown), that inverse is good enough to rank the final iterate by κ_F; otherwise it is
     // recomputed first. A tie within 1e-6 in κ_F (2e-6 in ‖X⁻¹‖_F²) keeps the final iterate
-    // without a second κ₂ SVD (≈ 10 µs at n = 14): in the random sweeps and the robot observer
-    // problems such ties differ by at most about 1e-4 in κ₂ (measured against computing both).
+    // without a second κ₂ SVD: in the random sweeps and the robot observer problems such ties
+    // differ by at most about 1e-4 in κ₂ (checked against computing both).
     let best_is_final =
         !free || ((ws.interval > 1 || ws.refresh_inverse()) && best.offer(&ws, &pair_col, FINAL_TIE));
     if !converged && !kappa_stalled {
