@@ -195,8 +195,11 @@ pub fn dlqe(
     let p = sol.x.clone();
     let predictor_gain = sol.gain.transpose();
     let innovation = c * &p * c.transpose() + (rn + rn.transpose()) * 0.5;
-    let chol = nalgebra::Cholesky::new((&innovation + innovation.transpose()) * 0.5)
-        .ok_or(Error::Singular { what: "innovation covariance C P Cᵀ + V", rcond: 0.0 })?;
+    let innovation = (&innovation + innovation.transpose()) * 0.5;
+    let chol = nalgebra::Cholesky::new(innovation.clone()).ok_or_else(|| Error::Singular {
+        what: "innovation covariance C P Cᵀ + V",
+        rcond: crate::linalg::rcond(&innovation),
+    })?;
     // M = P Cᵀ S⁻¹  ⇔  S Mᵀ = C P.
     let filter_gain = chol.solve(&(c * &p)).transpose();
     let z = &p - &filter_gain * &innovation * filter_gain.transpose();

@@ -269,17 +269,9 @@ pub fn dare_residual(
 ) -> Result<f64> {
     let n = check_shapes(a, b, q, r, s)?;
     validate::dims("X", x, Some(n), Some(n), "same size as A")?;
-    let xa = x * a;
-    let atxa = a.transpose() * &xa;
-    let mut bxa = b.transpose() * &xa;
-    if let Some(s) = s {
-        bxa += s.transpose();
-    }
-    let m = r + b.transpose() * x * b;
-    let k = m.lu().solve(&bxa).ok_or(Error::Singular { what: "R + Bᵀ X B", rcond: 0.0 })?;
-    let quad = bxa.transpose() * k;
-    let res = &atxa - x - &quad + q;
-    Ok(res.norm() / scale(q.norm() + x.norm() + atxa.norm() + quad.norm()))
+    scaled_residual(a, b, q, r, s, x, TimeDomain::Discrete, |m, rhs| m.clone().lu().solve(rhs))
+        .map(|(residual, _)| residual)
+        .map_err(|m| Error::Singular { what: "R + Bᵀ X B", rcond: linalg::rcond(&m) })
 }
 
 /// Scaled CARE residual `‖Res(X)‖_F / max(‖Q‖_F + 2 ‖Aᵀ X‖_F + ‖(X B + S) K‖_F, tiny)`.
@@ -296,15 +288,9 @@ pub fn care_residual(
 ) -> Result<f64> {
     let n = check_shapes(a, b, q, r, s)?;
     validate::dims("X", x, Some(n), Some(n), "same size as A")?;
-    let atx = a.transpose() * x;
-    let mut bx = b.transpose() * x;
-    if let Some(s) = s {
-        bx += s.transpose();
-    }
-    let k = r.clone().lu().solve(&bx).ok_or(Error::Singular { what: "R", rcond: 0.0 })?;
-    let quad = bx.transpose() * k;
-    let res = &atx + atx.transpose() - &quad + q;
-    Ok(res.norm() / scale(q.norm() + 2.0 * atx.norm() + quad.norm()))
+    scaled_residual(a, b, q, r, s, x, TimeDomain::Continuous, |m, rhs| m.clone().lu().solve(rhs))
+        .map(|(residual, _)| residual)
+        .map_err(|m| Error::Singular { what: "R", rcond: linalg::rcond(&m) })
 }
 
 fn scale(v: f64) -> f64 {
@@ -429,7 +415,9 @@ pub(crate) fn solve(
 
     // The scaled residual (the formula of `dare_residual` / `care_residual`) and the gain come
     // from the same products, so each candidate is scored once and the winner keeps its gain.
-    let score = |x: &DMatrix<f64>| residual_and_gain(a, b, &q_sym, &r_sym, s, x, domain);
+    let cholesky =
+        |m: &DMatrix<f64>, rhs: &DMatrix<f64>| nalgebra::Cholesky::new(sym(m)).map(|c| c.solve(rhs));
+    let score = |x: &DMatrix<f64>| scaled_residual(a, b, &q_sym, &r_sym, s, x, domain, cholesky).ok();
     let mut scored = score(&x);
     let mut residual = scored.as_ref().map_or(f64::INFINITY, |v| v.0);
     let mut refinement_steps = 0;
@@ -455,10 +443,10 @@ pub(crate) fn solve(
     let gain = match scored {
         Some((_, k)) => k,
         None => {
-            return Err(Error::Singular {
-                what: "R + Bᵀ X B (the solution is not positive semidefinite enough)",
-                rcond: 0.0,
-            })
+            // R ≻ 0 was checked, so `R + Bᵀ X B` (DARE) fails to be positive definite only when
+            // the computed X lost its semidefiniteness: no usable stabilizing solution.
+            let detail = "R + Bᵀ X B is not positive definite at the computed X".to_string();
+            return Err(diagnose(&a_t, b, &q_t, domain, problem, detail));
         }
     };
     let closed = a - b * &gain;
@@ -633,6 +621,7 @@ fn sda(mut a: DMatrix<f64>, mut g: DMatrix<f64>, mut h: DMatrix<f64>) -> Result<
         // the products run in the blocked kernel, and this split halves the scalar work.
         w_inv.fill_with_identity();
         if !gauss_solve(&mut w, &mut w_inv) {
+            // A pivot that is exactly zero (or not finite): exactly singular, the estimate is 0.
             return Err(Error::Singular { what: "I + G H in the doubling", rcond: 0.0 });
         }
         wa.gemm(1.0, &w_inv, &a, 0.0);
@@ -680,9 +669,15 @@ fn cayley(
     let base = (a.norm_squared() + g.norm() * q.norm() / n as f64).sqrt() / (n as f64).sqrt();
     let mut gamma = if base > f64::MIN_POSITIVE { base } else { 1.0 };
     let ident = DMatrix::<f64>::identity(n, n);
+    // The best reciprocal condition seen among the shifts' `A − γI` and `W`, for the error.
+    let mut best_rcond = 0.0_f64;
     for _ in 0..CAYLEY_SHIFT_TRIES {
         let ag = a - &ident * gamma;
-        let ok_ag = rcond_estimate(&ag) > CAYLEY_RCOND;
+        let rc_ag = rcond_estimate(&ag);
+        let ok_ag = rc_ag > CAYLEY_RCOND;
+        if !ok_ag {
+            best_rcond = best_rcond.max(rc_ag);
+        }
         if ok_ag {
             let lu_ag = ag.clone().lu();
             let lu_agt = ag.transpose().lu();
@@ -692,7 +687,9 @@ fn cayley(
                 continue;
             };
             let w = &ag + g * &agt_q;
-            if rcond_estimate(&w) > CAYLEY_RCOND {
+            let rc_w = rcond_estimate(&w);
+            best_rcond = best_rcond.max(rc_w);
+            if rc_w > CAYLEY_RCOND {
                 if let Some(w_inv) = w.clone().try_inverse() {
                     let a0 = &ident + &w_inv * (2.0 * gamma);
                     // G₀ = 2γ W⁻¹ G Aγ⁻ᵀ = 2γ W⁻¹ (Aγ⁻¹ G)ᵀ; H₀ = 2γ W⁻ᵀ Q Aγ⁻¹ = 2γ W⁻ᵀ (Aγ⁻ᵀ Q)ᵀ.
@@ -704,7 +701,7 @@ fn cayley(
         }
         gamma *= 2.0;
     }
-    Err(Error::Singular { what: "A − γI or the Cayley-transformed Hamiltonian", rcond: 0.0 })
+    Err(Error::Singular { what: "A − γI or the Cayley-transformed Hamiltonian", rcond: best_rcond })
 }
 
 /// Cheap reciprocal condition estimate `1 / (‖M‖₁ ‖M⁻¹‖₁)` (explicit inverse; only used on the
@@ -736,7 +733,12 @@ fn newton_step(
     match domain {
         TimeDomain::Discrete => {
             // Ac = (I + G X)⁻¹ A; Res = Q + Aᵀ X Ac − X; Acᵀ Δ Ac − Δ + Res = 0.
-            let ac = (&ident + g * x).lu().solve(a).ok_or(Error::Singular { what: "I + G X", rcond: 0.0 })?;
+            let m = &ident + g * x;
+            let ac = m
+                .clone()
+                .lu()
+                .solve(a)
+                .ok_or_else(|| Error::Singular { what: "I + G X", rcond: linalg::rcond(&m) })?;
             let res = sym(&(q + a.transpose() * x * &ac - x));
             let delta = balanced_solve(&ac.transpose(), &res, gramian::stein)?;
             Ok(sym(&(x + delta)))
@@ -794,10 +796,13 @@ fn balanced_solve(
     Ok(DMatrix::from_fn(n, n, |i, j| y[(i, j)] * d[i] * d[j]))
 }
 
-/// The scaled residual (the formulas of [`dare_residual`] and [`care_residual`]) and the gain
-/// `K` of a candidate `X`, from shared products and one Cholesky factorization of `R + Bᵀ X B`
-/// (DARE) or `R` (CARE); `None` when that matrix is not positive definite.
-fn residual_and_gain(
+/// The scaled residual of a candidate `X` (the formulas of [`dare_residual`] and
+/// [`care_residual`]) and its gain `K`, solved from `M K = Bᵀ X A + Sᵀ` with `M = R + Bᵀ X B`
+/// (DARE) or from `R K = Bᵀ X + Sᵀ` (CARE) by `solve`; `Err(M)` when `solve` finds `M` unusable.
+/// The one place these formulas are written: the solver scores its candidates with it
+/// (Cholesky) and the public residual functions call it (LU).
+#[allow(clippy::too_many_arguments)]
+fn scaled_residual(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
@@ -805,7 +810,8 @@ fn residual_and_gain(
     s: Option<&DMatrix<f64>>,
     x: &DMatrix<f64>,
     domain: TimeDomain,
-) -> Option<(f64, DMatrix<f64>)> {
+    solve: impl FnOnce(&DMatrix<f64>, &DMatrix<f64>) -> Option<DMatrix<f64>>,
+) -> std::result::Result<(f64, DMatrix<f64>), DMatrix<f64>> {
     match domain {
         TimeDomain::Discrete => {
             let xa = x * a;
@@ -815,10 +821,10 @@ fn residual_and_gain(
                 bxa += s.transpose();
             }
             let m = r + b.transpose() * x * b;
-            let k = nalgebra::Cholesky::new(sym(&m))?.solve(&bxa);
+            let k = solve(&m, &bxa).ok_or(m)?;
             let quad = bxa.transpose() * &k;
             let res = &atxa - x - &quad + q;
-            Some((res.norm() / scale(q.norm() + x.norm() + atxa.norm() + quad.norm()), k))
+            Ok((res.norm() / scale(q.norm() + x.norm() + atxa.norm() + quad.norm()), k))
         }
         TimeDomain::Continuous => {
             let atx = a.transpose() * x;
@@ -826,10 +832,10 @@ fn residual_and_gain(
             if let Some(s) = s {
                 bx += s.transpose();
             }
-            let k = nalgebra::Cholesky::new(r.clone())?.solve(&bx);
+            let k = solve(r, &bx).ok_or_else(|| r.clone())?;
             let quad = bx.transpose() * &k;
             let res = &atx + atx.transpose() - &quad + q;
-            Some((res.norm() / scale(q.norm() + 2.0 * atx.norm() + quad.norm()), k))
+            Ok((res.norm() / scale(q.norm() + 2.0 * atx.norm() + quad.norm()), k))
         }
     }
 }

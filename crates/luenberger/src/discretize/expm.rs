@@ -666,6 +666,7 @@ fn solve_and_square(
         Kernel::General => crate::linalg::lu::solve_general(q, n, &mut u),
     };
     if !solved {
+        // A pivot that is exactly zero (or not finite): exactly singular, so the estimate is 0.
         return Err(Error::Singular { what: "Padé denominator V - U in expm", rcond: 0.0 });
     }
     for x in u.iter_mut() {

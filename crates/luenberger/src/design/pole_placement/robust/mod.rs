@@ -189,7 +189,8 @@ pub(crate) fn place_robust(
         }
         attempt += 1;
         if attempt > 4 {
-            return Err(Error::Singular { what: "initial eigenvector matrix X", rcond: 0.0 });
+            let rcond = crate::linalg::rcond(&ws.unpadded(&ws.x));
+            return Err(Error::Singular { what: "initial eigenvector matrix X", rcond });
         }
     }
 
@@ -213,7 +214,8 @@ pub(crate) fn place_robust(
             // Where the measured drift is negligible the refresh interval grows 4x (up to 16).
             if sweep > 0 {
                 if !ws.maybe_refresh() {
-                    return Err(Error::Singular { what: "eigenvector matrix X", rcond: 0.0 });
+                    let rcond = crate::linalg::rcond(&ws.unpadded(&ws.x));
+                    return Err(Error::Singular { what: "eigenvector matrix X", rcond });
                 }
                 let before = best.frob;
                 best.offer(&ws, &pair_col, 0.0);
