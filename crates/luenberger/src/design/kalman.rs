@@ -75,6 +75,21 @@ pub struct DiscreteKalman {
     pub riccati: RiccatiSolution,
 }
 
+/// The estimator Riccati equation on the dual pair `(Aᵀ, Cᵀ)` with `G W Gᵀ` and `G N`, shared
+/// by [`lqe`] and [`dlqe`].
+fn estimator_riccati(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    qn: &DMatrix<f64>,
+    rn: &DMatrix<f64>,
+    nn: Option<&DMatrix<f64>>,
+    domain: TimeDomain,
+) -> Result<RiccatiSolution> {
+    let (gwg, gn) = dual_inputs(a, g, c, qn, rn, nn)?;
+    solve(&a.transpose(), &c.transpose(), &gwg, rn, gn.as_ref(), domain, Problem::Estimator)
+}
+
 fn dual_inputs(
     a: &DMatrix<f64>,
     g: &DMatrix<f64>,
@@ -142,16 +157,7 @@ pub fn lqe(
     rn: &DMatrix<f64>,
     nn: Option<&DMatrix<f64>>,
 ) -> Result<ContinuousKalman> {
-    let (gwg, gn) = dual_inputs(a, g, c, qn, rn, nn)?;
-    let sol = solve(
-        &a.transpose(),
-        &c.transpose(),
-        &gwg,
-        rn,
-        gn.as_ref(),
-        TimeDomain::Continuous,
-        Problem::Estimator,
-    )?;
+    let sol = estimator_riccati(a, g, c, qn, rn, nn, TimeDomain::Continuous)?;
     let gain = sol.gain.transpose();
     let eigenvalues = sol.closed_loop_eigenvalues.clone();
     Ok(ContinuousKalman { gain, covariance: sol.x.clone(), eigenvalues, riccati: sol })
@@ -182,16 +188,7 @@ pub fn dlqe(
     rn: &DMatrix<f64>,
     nn: Option<&DMatrix<f64>>,
 ) -> Result<DiscreteKalman> {
-    let (gwg, gn) = dual_inputs(a, g, c, qn, rn, nn)?;
-    let sol = solve(
-        &a.transpose(),
-        &c.transpose(),
-        &gwg,
-        rn,
-        gn.as_ref(),
-        TimeDomain::Discrete,
-        Problem::Estimator,
-    )?;
+    let sol = estimator_riccati(a, g, c, qn, rn, nn, TimeDomain::Discrete)?;
     let p = sol.x.clone();
     let predictor_gain = sol.gain.transpose();
     let innovation = c * &p * c.transpose() + (rn + rn.transpose()) * 0.5;
