@@ -19,6 +19,8 @@ use luenberger::{Complex, DiscreteStateSpace};
 use luenberger_robot::{linearize, LinearizeOptions, Workspace};
 use nalgebra::DMatrix;
 use nalgebra::DVector;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 pub struct ObserverCase {
     /// `robot config k set`, e.g. `panda config 3 pairs`.
@@ -30,21 +32,15 @@ pub struct ObserverCase {
 pub const CONFIGS: usize = 8;
 
 pub fn observer_cases() -> Vec<ObserverCase> {
-    // xorshift64*: reproducible configurations without a dependency.
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut uniform = move || {
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    // The tests' one seeded generator (tests/README.md): reproducible configurations.
+    let mut rng = ChaCha8Rng::seed_from_u64(0x9E37_79B9_7F4A_7C15);
     let mut cases = Vec::new();
     for name in ["panda", "ur5", "double_pendulum"] {
         let model = reference_model(name);
         let mut ws = Workspace::new(&model);
         let n = model.dof();
         for config in 0..CONFIGS {
-            let q = DVector::from_fn(n, |_, _| 2.0 * uniform() - 1.0);
+            let q = DVector::from_fn(n, |_, _| rng.gen_range(-1.0..1.0));
             let lin = linearize(&model, &mut ws, &q, &LinearizeOptions::default()).expect("linearize");
             for (set, dt) in [("real", 1e-3), ("pairs", 1e-3), ("slow", 1e-2)] {
                 let d = discretize(&lin.system, dt, Method::Zoh).expect("ZOH");
