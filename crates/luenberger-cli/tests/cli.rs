@@ -103,3 +103,35 @@ fn interleaved_order_matches_the_lessons_python_matrices() {
     assert_eq!(b[2][0].as_f64().unwrap(), 0.0);
     assert_eq!(v["model"]["c"], serde_json::json!([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]));
 }
+
+/// A 105-joint model (210 states, above `PROGRESS_MIN_STATES`): the analysis completes with its
+/// verdicts. With stderr not a terminal the progress bar stays silent; on a terminal (a
+/// pseudo-terminal from util-linux's `script`, part of every Debian base system) it is drawn.
+#[test]
+fn large_analysis_shows_progress_only_on_a_terminal() {
+    let joints = 105;
+    let list = |v: f64| vec![v.to_string(); joints].join(", ");
+    let path = temp_file(
+        "large_joints.toml",
+        &format!("[model]\nkind = \"joints\"\nd = [{}]\nb = [{}]\n", list(1.5), list(4.0)),
+    );
+    let out = run(&["analyze", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("verdict: observable; detectable"), "{text}");
+    assert!(
+        out.stderr.is_empty(),
+        "progress output off a terminal: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let cmd = format!("{} analyze {} >/dev/null", env!("CARGO_BIN_EXE_luenberger"), path.display());
+    let tty =
+        Command::new("script").args(["-qec", &cmd, "/dev/null"]).output().expect("util-linux script runs");
+    assert!(tty.status.success(), "{}", String::from_utf8_lossy(&tty.stderr));
+    let drawn = String::from_utf8_lossy(&tty.stdout);
+    assert!(
+        drawn.contains("observability") && drawn.contains("/3"),
+        "no progress bar on a terminal: {drawn:?}"
+    );
+}

@@ -8,7 +8,49 @@ use clap::Args;
 use luenberger::analysis::{controllability, observability, AnalysisOptions, PairReport};
 use luenberger::{analysis, StateSpace};
 use serde::Serialize;
+use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::time::Duration;
+
+/// Models from this many states on get a progress bar on a terminal (stderr): from here one
+/// analysis takes a noticeable time (see "Scaling" in `docs/performance.md`).
+pub const PROGRESS_MIN_STATES: usize = 200;
+
+/// A progress bar over the stages of `analyze` (eigenvalues, observability, controllability of
+/// each model), with a spinner and the elapsed time while a stage runs. Drawn only on a
+/// terminal and for large models; otherwise every call is a no-op.
+struct Stages(Option<indicatif::ProgressBar>);
+
+impl Stages {
+    fn new(states: usize, total: u64) -> Self {
+        let show = std::io::stderr().is_terminal() && states >= PROGRESS_MIN_STATES;
+        Stages(show.then(|| {
+            let bar = indicatif::ProgressBar::new(total);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{spinner} [{bar:20}] {pos}/{len} {msg} ({elapsed})")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            bar.enable_steady_tick(Duration::from_millis(120));
+            bar
+        }))
+    }
+    /// Runs one stage under `label`.
+    fn run<T>(&self, label: &str, stage: impl FnOnce() -> T) -> T {
+        if let Some(bar) = &self.0 {
+            bar.set_message(label.to_string());
+        }
+        let out = stage();
+        if let Some(bar) = &self.0 {
+            bar.inc(1);
+        }
+        out
+    }
+    fn finish(&self) {
+        if let Some(bar) = &self.0 {
+            bar.finish_and_clear();
+        }
+    }
+}
 
 /// Arguments of `luenberger analyze`.
 #[derive(Debug, Args)]
@@ -49,10 +91,16 @@ pub struct AnalyzeOutput {
     pub method: Option<String>,
 }
 
-fn analyse(model: StateSpace, opts: &AnalysisOptions) -> Result<ModelAnalysis, CliError> {
-    let eigenvalues = analysis::eigenvalues(model.a())?;
-    let observability = observability(&model, opts)?;
-    let controllability = controllability(&model, opts)?;
+fn analyse(
+    model: StateSpace,
+    opts: &AnalysisOptions,
+    stages: &Stages,
+    which: &str,
+) -> Result<ModelAnalysis, CliError> {
+    let eigenvalues = stages.run(&format!("{which}: eigenvalues"), || analysis::eigenvalues(model.a()))?;
+    let observability = stages.run(&format!("{which}: observability"), || observability(&model, opts))?;
+    let controllability =
+        stages.run(&format!("{which}: controllability"), || controllability(&model, opts))?;
     Ok(ModelAnalysis { model, eigenvalues, observability, controllability })
 }
 
@@ -72,12 +120,17 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), CliError> {
         StateSpace::Discrete(_) => None,
     };
     let method = file.discretization()?.map(|(_, m)| m.to_string()).filter(|_| discretized.is_some());
-    let out = AnalyzeOutput {
-        name: file.name.clone(),
-        model: analyse(model, &opts)?,
-        discretized: discretized.map(|d| analyse(d, &opts)).transpose()?,
-        method,
-    };
+    let stages = Stages::new(model.a().nrows(), if discretized.is_some() { 6 } else { 3 });
+    let analysed = (|| {
+        Ok::<_, CliError>(AnalyzeOutput {
+            name: file.name.clone(),
+            model: analyse(model, &opts, &stages, "model")?,
+            discretized: discretized.map(|d| analyse(d, &opts, &stages, "discretized")).transpose()?,
+            method,
+        })
+    })();
+    stages.finish();
+    let out = analysed?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&out).map_err(|e| CliError::Internal(e.to_string()))?);
         return Ok(());
