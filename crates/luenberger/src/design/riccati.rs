@@ -107,6 +107,9 @@ pub const CAYLEY_SHIFT_TRIES: usize = 4;
 
 /// Reciprocal condition below which `A_γ` or `W` counts as singular and the shift is moved.
 const CAYLEY_RCOND: f64 = 1e-10;
+/// `Q`, `R` (and the noise covariances) count as symmetric when `max|M − Mᵀ|` is at most this
+/// times `max|M|`: rounding or printing of the entries, not a modelling error.
+pub const SYMMETRY_TOLERANCE: f64 = 1e3 * f64::EPSILON;
 
 /// Outcome quality of a Riccati solve: a status, not an error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -322,8 +325,7 @@ fn check_shapes(
 
 fn check_symmetric(what: &'static str, m: &DMatrix<f64>) -> Result<()> {
     let asym = (m - m.transpose()).amax();
-    // Symmetric up to printing/rounding of the entries.
-    if asym > 1e3 * f64::EPSILON * m.amax().max(f64::MIN_POSITIVE) {
+    if asym > SYMMETRY_TOLERANCE * m.amax().max(f64::MIN_POSITIVE) {
         return Err(Error::InvalidArgument {
             what,
             value: format!("asymmetry max|M − Mᵀ| = {asym:e}"),

@@ -8,6 +8,10 @@ use crate::error::{Error, Result};
 use crate::{linalg, validate};
 use nalgebra::{Complex, DMatrix};
 
+/// A relative pole error above this sends [`place`] looking for the uncontrollable mode that
+/// most often causes it (an error is returned only when such a mode is found).
+pub const MISSED_POLE_CHECK: f64 = 1e-6;
+
 /// An orthonormal view of B: `B = U_r Σ_r V_rᵀ` (rank r) and a full orthonormal basis `W` whose
 /// first r columns span range(B).
 pub(crate) struct InputBasis {
@@ -209,7 +213,7 @@ pub fn place(
         Err(e) => return Err(e),
     };
     let report = build_report(a, b, basis.rank, poles, method, outcome.clone_meta(), &outcome.gain, options)?;
-    if report.max_relative_pole_error > 1e-6 {
+    if report.max_relative_pole_error > MISSED_POLE_CHECK {
         // A missed pole is most often an uncontrollable mode; name it if so.
         check_uncontrollable(a, b, poles, options)?;
     }

@@ -37,7 +37,7 @@ pub mod robust;
 pub mod schur;
 mod status;
 
-pub use self::dispatch::place;
+pub use self::dispatch::{place, MISSED_POLE_CHECK};
 pub use self::options::*;
 pub use self::status::*;
 
