@@ -6,6 +6,11 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 /// Fails with [`Error::NonFinite`] at the first NaN or infinite entry (row-major scan order).
 pub fn finite(what: &'static str, m: &DMatrix<f64>) -> Result<()> {
+    // The common case in storage order (contiguous, column-major); only a failing matrix is
+    // walked again by rows, so the entry reported is still the first in reading order.
+    if m.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
     for i in 0..m.nrows() {
         for j in 0..m.ncols() {
             let value = m[(i, j)];
