@@ -115,7 +115,13 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
             let ia = ws.art_inertia[k] - u * (u.transpose() * dinv);
             let pa = ws.art_bias[k] + ia * ws.c_bias[k] + u * (us * dinv);
             let (rot, trans) = (ws.x_rot[k], ws.x_trans[k]);
-            ws.art_inertia[p] += inertia_to_parent(&rot, &trans, &ia);
+            // `ia S = 0`: its row and column `i` vanish, which the revolute case exploits.
+            let moved = if i == 2 {
+                projected_revolute_to_parent(&rot, &trans, &ia)
+            } else {
+                inertia_to_parent(&rot, &trans, &ia)
+            };
+            ws.art_inertia[p] += moved;
             ws.art_bias[p] += force_to_parent(&rot, &trans, &pa);
         }
     }
@@ -170,6 +176,43 @@ fn inertia_to_parent(e: &Matrix3<f64>, p: &Vector3<f64>, m: &Matrix6<f64>) -> Ma
     out
 }
 
+/// `[p]× M`: the columns of `M` crossed with `p` from the left.
+#[inline]
+fn skew_mul(p: &Vector3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
+    Matrix3::from_columns(&[
+        p.cross(&m.column(0).into_owned()),
+        p.cross(&m.column(1).into_owned()),
+        p.cross(&m.column(2).into_owned()),
+    ])
+}
+
+/// [`inertia_to_parent`] for an articulated inertia of a revolute joint after its projection,
+/// `I − U Uᵀ / D`, whose row and column 2 (the angular `z` of the axis frame) are zero: the
+/// angular block is then `2 × 2` and the coupling block has two rows, so the rotation needs only
+/// the first two columns of `e` on those sides, and the `[p]×` products are cross products. The
+/// result is symmetric by construction. About half the multiplications of the general form.
+#[inline]
+fn projected_revolute_to_parent(e: &Matrix3<f64>, p: &Vector3<f64>, m: &Matrix6<f64>) -> Matrix6<f64> {
+    let (e0, e1) = (e.column(0).into_owned(), e.column(1).into_owned());
+    // A' = E A E', E = [e0 e1], A the 2 x 2 angular block.
+    let t0 = e0 * m[(0, 0)] + e1 * m[(1, 0)];
+    let t1 = e0 * m[(0, 1)] + e1 * m[(1, 1)];
+    let a1 = t0 * e0.transpose() + t1 * e1.transpose();
+    // B' = E B eᵀ with B the 2 x 3 coupling rows.
+    let t2 = e0 * m.fixed_view::<1, 3>(0, 3) + e1 * m.fixed_view::<1, 3>(1, 3);
+    let b1 = t2 * e.transpose();
+    let c1 = e * m.fixed_view::<3, 3>(3, 3) * e.transpose();
+    // B'' = B' + P C', A'' = A' + P B'ᵀ − B'' P = A' + P B'ᵀ + (P B''ᵀ)ᵀ.
+    let b2 = b1 + skew_mul(p, &c1);
+    let a2 = a1 + skew_mul(p, &b1.transpose()) + skew_mul(p, &b2.transpose()).transpose();
+    let mut out = Matrix6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a2);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b2.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c1);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -202,6 +245,15 @@ mod tests {
         let art = g * g.transpose() + Matrix6::identity();
         let lhs = inertia_to_parent(&e, &p, &art) * x.act_motion(&m);
         assert_relative_eq!(lhs, x.act_force(&(art * m)), epsilon = 1e-13);
+        // The revolute shortcut on a projected articulated inertia (zero row and column 2).
+        let u: Vector6<f64> = art.column(2).into_owned();
+        let projected = art - u * u.transpose() / u[2];
+        assert!(projected.row(2).amax() < 1e-15 && projected.column(2).amax() < 1e-15);
+        assert_relative_eq!(
+            projected_revolute_to_parent(&e, &p, &projected),
+            inertia_to_parent(&e, &p, &projected),
+            epsilon = 1e-13
+        );
     }
 
     /// Tilted and negative axes, a prismatic joint and rotated joint and inertia frames: the
