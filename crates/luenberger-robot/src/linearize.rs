@@ -13,10 +13,11 @@
 //! term `ẋ(x0, u0) = [q̇0; q̈0]` is kept in [`luenberger::OperatingPoint::drift`] and
 //! [`Linearization::equilibrium`] is false, so `ẋ_dev = A x_dev + B u_dev + drift`.
 
-use crate::dynamics::check_vector;
+use crate::dynamics::articulated::{applies, linearize_tree};
 use crate::dynamics::crba::{crba_in_place, invert_mass_in_place};
 use crate::dynamics::derivatives::{aba_derivatives, Damping};
 use crate::dynamics::gravity::gravity;
+use crate::dynamics::{check_vector, check_workspace, expand_positions, expand_rates};
 use crate::error::{Result, RobotError};
 use crate::model::{LockedJoint, Model};
 use crate::workspace::Workspace;
@@ -125,17 +126,28 @@ pub fn linearize(
     };
     let measured_idx = measured_indices(model, options.measured.as_deref())?;
 
-    aba_derivatives(model, ws, q0, &qd0, &tau0, options.damping)?;
+    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    let mut b = DMatrix::zeros(2 * n, n);
+    let qdd0 = if !applies(model) {
+        // Mimic followers couple tree joints through one coordinate: the dense path.
+        aba_derivatives(model, ws, q0, &qd0, &tau0, options.damping)?;
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+        }
+        a.view_mut((n, 0), (n, n)).copy_from(&ws.dqdd_dq);
+        a.view_mut((n, n), (n, n)).copy_from(&ws.dqdd_dv);
+        b.view_mut((n, 0), (n, n)).copy_from(&ws.minv);
+        ws.qdd.clone()
+    } else {
+        // O(n²): the articulated-body factorization of M(q), written straight into A and B.
+        check_workspace(model, ws)?;
+        expand_positions(model, q0, &mut ws.qt);
+        expand_rates(model, &qd0, &mut ws.vt);
+        DVector::from_vec(linearize_tree(model, ws, tau0.as_slice(), options.damping, &mut a, &mut b)?)
+    };
     // Finite inputs whose dynamics overflow f64 (e.g. q̇0 = 1e200: the Coriolis terms are
     // quadratic in it): blame the operating point, not "matrix A has a non-finite entry".
-    if ws
-        .dqdd_dq
-        .iter()
-        .chain(ws.dqdd_dv.iter())
-        .chain(ws.qdd.iter())
-        .chain(ws.minv.iter())
-        .any(|x| !x.is_finite())
-    {
+    if a.iter().chain(b.iter()).chain(qdd0.iter()).any(|x| !x.is_finite()) {
         let (what, value) = [("q0", q0), ("qd0", &qd0), ("tau0", &tau0)]
             .into_iter()
             .map(|(w, v)| (w, v.amax()))
@@ -146,20 +158,10 @@ pub fn linearize(
             reason: "the joint-space dynamics overflow f64 at this operating point (the linearization would have non-finite entries); use smaller velocities or forces".to_string(),
         });
     }
-
-    let mut a = DMatrix::zeros(2 * n, 2 * n);
-    let mut b = DMatrix::zeros(2 * n, n);
-    for i in 0..n {
-        a[(i, n + i)] = 1.0;
-    }
-    a.view_mut((n, 0), (n, n)).copy_from(&ws.dqdd_dq);
-    a.view_mut((n, n), (n, n)).copy_from(&ws.dqdd_dv);
-    b.view_mut((n, 0), (n, n)).copy_from(&ws.minv);
     let mut c = DMatrix::zeros(measured_idx.len(), 2 * n);
     for (r, &i) in measured_idx.iter().enumerate() {
         c[(r, i)] = 1.0;
     }
-    let qdd0 = ws.qdd.clone();
     let mut x0 = DVector::zeros(2 * n);
     x0.rows_mut(0, n).copy_from(q0);
     x0.rows_mut(n, n).copy_from(&qd0);

@@ -101,19 +101,44 @@ impl Workspace {
             d_inv: vec![0.0; nt],
             u_scalar: vec![0.0; nt],
             c_bias: v6,
-            mass_tree: DMatrix::zeros(nt, nt),
-            dtau_dq_tree: DMatrix::zeros(nt, nt),
-            dtau_dv_tree: DMatrix::zeros(nt, nt),
-            mass: DMatrix::zeros(n, n),
-            chol: DMatrix::zeros(n, n),
-            minv: DMatrix::zeros(n, n),
-            linv: DMatrix::zeros(n, n),
-            dtau_dq: DMatrix::zeros(n, n),
-            dtau_dv: DMatrix::zeros(n, n),
-            dqdd_dq: DMatrix::zeros(n, n),
-            dqdd_dv: DMatrix::zeros(n, n),
+            // The joint-space matrices are allocated by the first algorithm that needs them
+            // (see `ensure_dense`): the O(n²) linearization never does.
+            mass_tree: DMatrix::zeros(0, 0),
+            dtau_dq_tree: DMatrix::zeros(0, 0),
+            dtau_dv_tree: DMatrix::zeros(0, 0),
+            mass: DMatrix::zeros(0, 0),
+            chol: DMatrix::zeros(0, 0),
+            minv: DMatrix::zeros(0, 0),
+            linv: DMatrix::zeros(0, 0),
+            dtau_dq: DMatrix::zeros(0, 0),
+            dtau_dv: DMatrix::zeros(0, 0),
+            dqdd_dq: DMatrix::zeros(0, 0),
+            dqdd_dv: DMatrix::zeros(0, 0),
             qdd: DVector::zeros(n),
             tmp: DVector::zeros(n),
+        }
+    }
+
+    /// Allocates the joint-space matrices (tree size, then coordinate size) on first use.
+    pub(crate) fn ensure_dense(&mut self) {
+        if self.mass.nrows() == self.n && self.mass_tree.nrows() == self.ntree {
+            return;
+        }
+        let (nt, n) = (self.ntree, self.n);
+        self.mass_tree = DMatrix::zeros(nt, nt);
+        self.dtau_dq_tree = DMatrix::zeros(nt, nt);
+        self.dtau_dv_tree = DMatrix::zeros(nt, nt);
+        for m in [
+            &mut self.mass,
+            &mut self.chol,
+            &mut self.minv,
+            &mut self.linv,
+            &mut self.dtau_dq,
+            &mut self.dtau_dv,
+            &mut self.dqdd_dq,
+            &mut self.dqdd_dv,
+        ] {
+            *m = DMatrix::zeros(n, n);
         }
     }
 

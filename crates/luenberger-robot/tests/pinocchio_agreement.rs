@@ -1,12 +1,37 @@
 //! Agreement with Pinocchio 4.1 (fixtures from tools/gen_pinocchio_fixtures.py) on M(q), RNEA,
 //! g(q), nonlinear effects, ABA, RNEA derivatives and ABA derivatives, to 1e-9 relative, at 24
-//! random configurations per robot: Panda (fingers locked), UR5, double pendulum.
+//! random configurations per robot: Panda (fingers locked), UR5, double pendulum. The
+//! linearization's blocks (`∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` from the articulated-body factorization,
+//! not from the dense derivatives) are checked against the same references.
 
 mod common;
 
 use common::*;
 use luenberger_robot::dynamics::{aba::aba, crba::crba, derivatives, gravity, rnea::rnea};
-use luenberger_robot::{Damping, Workspace};
+use luenberger_robot::{linearize, Damping, LinearizeOptions, Workspace};
+use nalgebra::DMatrix;
+
+/// `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹, q̈)` read off `linearize` at `(q, v, tau)`.
+fn linearized_blocks(
+    model: &luenberger_robot::Model,
+    ws: &mut Workspace,
+    (q, v, tau): (&nalgebra::DVector<f64>, &nalgebra::DVector<f64>, &nalgebra::DVector<f64>),
+    damping: Damping,
+) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, nalgebra::DVector<f64>) {
+    let n = q.len();
+    let opts = LinearizeOptions { qd0: Some(v.clone()), tau0: Some(tau.clone()), measured: None, damping };
+    let lin = linearize(model, ws, q, &opts).unwrap();
+    let (a, b) = (lin.system.a(), lin.system.b());
+    assert_eq!(a.view((0, 0), (n, n)), DMatrix::<f64>::zeros(n, n));
+    assert_eq!(a.view((0, n), (n, n)), DMatrix::<f64>::identity(n, n));
+    assert_eq!(b.view((0, 0), (n, n)), DMatrix::<f64>::zeros(n, n));
+    (
+        a.view((n, 0), (n, n)).into_owned(),
+        a.view((n, n), (n, n)).into_owned(),
+        b.view((n, 0), (n, n)).into_owned(),
+        lin.qdd0,
+    )
+}
 
 const TOL: f64 = 1e-9;
 
@@ -21,7 +46,7 @@ fn check_robot(robot: &str) {
     let mut ws = Workspace::new(&model);
     let cases = fx["cases"].as_array().unwrap();
     assert!(cases.len() >= 20);
-    let mut worst = [0.0f64; 12];
+    let mut worst = [0.0f64; 14];
     for (k, c) in cases.iter().enumerate() {
         let (q, v, a, tau) = (vector(&c["q"]), vector(&c["v"]), vector(&c["a"]), vector(&c["tau"]));
         let errs = [
@@ -54,6 +79,20 @@ fn check_robot(robot: &str) {
                     .max(rel_err_v(ws.qdd(), &vector(&c["aba_damped"])))
             },
             rel_err(ws.dqdd_dv(), &matrix(&c["ddq_dv_damped"])),
+            {
+                let (dq, dv, minv, qdd) =
+                    linearized_blocks(&model, &mut ws, (&q, &v, &tau), Damping::RigidBody);
+                rel_err(&dq, &matrix(&c["ddq_dq"]))
+                    .max(rel_err(&dv, &matrix(&c["ddq_dv"])))
+                    .max(rel_err(&minv, &matrix(&c["minv"])))
+                    .max(rel_err_v(&qdd, &vector(&c["aba"])))
+            },
+            {
+                let (dq, dv, _, qdd) = linearized_blocks(&model, &mut ws, (&q, &v, &tau), Damping::Viscous);
+                rel_err(&dq, &matrix(&c["ddq_dq_damped"]))
+                    .max(rel_err(&dv, &matrix(&c["ddq_dv_damped"])))
+                    .max(rel_err_v(&qdd, &vector(&c["aba_damped"])))
+            },
         ];
         for (w, e) in worst.iter_mut().zip(errs) {
             assert!(e.is_finite());
@@ -72,6 +111,8 @@ fn check_robot(robot: &str) {
             "minv",
             "damped aba/ddq_dq",
             "damped ddq_dv",
+            "linearize: ddq_dq, ddq_dv, minv, aba",
+            "linearize, damped: ddq_dq, ddq_dv, aba",
         ];
         for (l, e) in labels.iter().zip(errs) {
             assert!(e <= TOL, "{robot} case {k}: {l} relative error {e:e} > {TOL:e}");

@@ -40,6 +40,7 @@ pub fn crba_inverse(model: &Model, ws: &mut Workspace, q: &DVector<f64>) -> Resu
 
 /// CRBA from the kinematics in `ws`; fills `ws.mass_tree`, `ws.mass` and `ws.composite`.
 pub(crate) fn crba_in_place(model: &Model, ws: &mut Workspace) {
+    ws.ensure_dense();
     let nt = model.joints.len();
     for k in 0..nt {
         ws.composite[k] = ws.inertia[k];
@@ -68,6 +69,7 @@ pub(crate) fn crba_in_place(model: &Model, ws: &mut Workspace) {
 /// Cholesky factorization `M = Uᵀ U` of `ws.mass` (U upper, in `ws.chol`) and `ws.minv = M⁻¹`
 /// as `Xᵀ X` with `X = U⁻ᵀ`. Column-major storage keeps every inner product contiguous.
 pub(crate) fn invert_mass_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
+    ws.ensure_dense();
     let n = ws.n;
     ws.chol.copy_from(&ws.mass);
     let u = ws.chol.as_mut_slice();

@@ -100,6 +100,7 @@ pub fn aba_derivatives(
     check_vector("q", q, n)?;
     check_vector("v", v, n)?;
     check_vector("tau", tau, n)?;
+    ws.ensure_dense();
     expand_positions(model, q, &mut ws.qt);
     expand_rates(model, v, &mut ws.vt);
     kinematics(model, ws);
@@ -144,6 +145,37 @@ fn viscous(model: &Model, i: usize) -> f64 {
 /// RNEA and its derivatives on the tree from `ws.qt/vt/at` with kinematics done; fills
 /// `ws.taut`, `ws.dtau_dq` and `ws.dtau_dv` (coordinates).
 pub(crate) fn rnea_derivatives_in_place(model: &Model, ws: &mut Workspace) {
+    ws.ensure_dense();
+    let nt = model.joints.len();
+    rnea_derivative_terms(model, ws);
+    let (dq, dv) = (&mut ws.dtau_dq_tree, &mut ws.dtau_dv_tree);
+    dq.fill(0.0);
+    dv.fill(0.0);
+    for j in 0..nt {
+        // i ≼ j: i runs from j up to the root.
+        let mut i = Some(j);
+        while let Some(a) = i {
+            dq[(a, j)] = ws.s[a].dot(&ws.phi[j]);
+            dv[(a, j)] = ws.s[a].dot(&ws.gamma[j]);
+            i = model.joints[a].parent;
+        }
+        // j ≺ i with i = this j's descendants is covered from the other side: here i = j, and
+        // the strict ancestors of j play the role of the column.
+        let mut anc = model.joints[j].parent;
+        while let Some(c) = anc {
+            dq[(j, c)] = ws.row_r[j].dot(&ws.sdot[c]) - ws.row_s[j].dot(&ws.beta[c]);
+            dv[(j, c)] = 2.0 * ws.row_s[j].dot(&ws.sdot[c]) + ws.row_r[j].dot(&ws.s[c]);
+            anc = model.joints[c].parent;
+        }
+    }
+    reduce_matrix(model, &ws.dtau_dq_tree, &mut ws.dtau_dq);
+    reduce_matrix(model, &ws.dtau_dv_tree, &mut ws.dtau_dv);
+}
+
+/// The per-joint terms of the RNEA derivatives (`Ṡ`, `β`, `φ`, `γ` and the row terms) on the
+/// tree from `ws.qt/vt/at` with kinematics done; also fills `ws.taut`. The entries of
+/// `∂τ/∂q` and `∂τ/∂q̇` are inner products of these with the subspaces `S`.
+pub(crate) fn rnea_derivative_terms(model: &Model, ws: &mut Workspace) {
     let nt = model.joints.len();
     let a0 = base_acceleration(model);
     for (k, j) in model.joints.iter().enumerate() {
@@ -184,26 +216,4 @@ pub(crate) fn rnea_derivatives_in_place(model: &Model, ws: &mut Workspace) {
             ws.composite[p].add_assign(&ic);
         }
     }
-    let (dq, dv) = (&mut ws.dtau_dq_tree, &mut ws.dtau_dv_tree);
-    dq.fill(0.0);
-    dv.fill(0.0);
-    for j in 0..nt {
-        // i ≼ j: i runs from j up to the root.
-        let mut i = Some(j);
-        while let Some(a) = i {
-            dq[(a, j)] = ws.s[a].dot(&ws.phi[j]);
-            dv[(a, j)] = ws.s[a].dot(&ws.gamma[j]);
-            i = model.joints[a].parent;
-        }
-        // j ≺ i with i = this j's descendants is covered from the other side: here i = j, and
-        // the strict ancestors of j play the role of the column.
-        let mut anc = model.joints[j].parent;
-        while let Some(c) = anc {
-            dq[(j, c)] = ws.row_r[j].dot(&ws.sdot[c]) - ws.row_s[j].dot(&ws.beta[c]);
-            dv[(j, c)] = 2.0 * ws.row_s[j].dot(&ws.sdot[c]) + ws.row_r[j].dot(&ws.s[c]);
-            anc = model.joints[c].parent;
-        }
-    }
-    reduce_matrix(model, &ws.dtau_dq_tree, &mut ws.dtau_dq);
-    reduce_matrix(model, &ws.dtau_dv_tree, &mut ws.dtau_dv);
 }

@@ -12,6 +12,7 @@
 //! Pinocchio); [`derivatives::Damping::Viscous`] adds it where asked.
 
 pub mod aba;
+pub(crate) mod articulated;
 pub mod crba;
 pub mod derivatives;
 pub mod gravity;
