@@ -1,7 +1,9 @@
-//! Times the linearization of serial chains of 10…1000 revolute links (issue #16): the
-//! linearization of a loaded model, and the whole call with the URDF parsed from text
-//! (parse, model, workspace, linearization), each the best of a number of runs, then the
-//! log-log slope between consecutive sizes. The chain is the one of `tools/bench_python.py`
+//! Times the linearization of serial chains of 10…1000 revolute links (issue #16): the URDF
+//! load alone, the linearization of a loaded model, and the whole call with the URDF parsed from
+//! text (parse, model, workspace, linearization); each as the best wall time of a number of runs
+//! and as the process CPU time per run over them (from `/proc/self/stat`, 10 ms ticks, so the
+//! loaded shared machine's other jobs do not count), then the log-log slopes of the CPU times
+//! between consecutive sizes. The chain is the one of `tools/bench_python.py`
 //! (axes alternating z and y, 0.1 m apart, 1 kg links, damping 0.1), at `q_i = 0.3 sin i`.
 //!
 //! Run: `cargo run --release -p luenberger-robot --example time_linearize_chain -- [LINKS...]`
@@ -28,6 +30,30 @@ fn chain_urdf(links: usize) -> String {
     }
     s.push_str("</robot>\n");
     s
+}
+
+/// User + system CPU time of this process (Linux `/proc/self/stat`, clock ticks of 10 ms).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").expect("Linux /proc");
+    // Fields after the parenthesized command name; utime and stime are fields 14 and 15.
+    let rest = &stat[stat.rfind(')').expect("stat format") + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f[11].parse::<f64>().unwrap() + f[12].parse::<f64>().unwrap();
+    ticks / 100.0
+}
+
+/// Best wall time and CPU time per run of `f`, over at least `reps` runs and 0.5 s of CPU.
+fn time<F: FnMut()>(reps: usize, mut f: F) -> (f64, f64) {
+    let mut best = f64::INFINITY;
+    let cpu0 = cpu_seconds();
+    let mut runs = 0usize;
+    while runs < reps || cpu_seconds() - cpu0 < 0.5 {
+        let t = Instant::now();
+        f();
+        best = best.min(t.elapsed().as_secs_f64());
+        runs += 1;
+    }
+    (best, (cpu_seconds() - cpu0) / runs as f64)
 }
 
 fn q0(n: usize) -> DVector<f64> {
@@ -57,47 +83,48 @@ fn main() {
     } else {
         args.iter().map(|s| s.parse().expect("link counts")).collect()
     };
-    let mut rows: Vec<(usize, f64, f64)> = Vec::new();
+    let mut rows: Vec<(usize, [f64; 3])> = Vec::new();
+    println!(
+        "links  states   load: best, CPU/run   linearize: best, CPU/run   whole call: best, CPU/run  (ms)"
+    );
     for &links in &sizes {
         let urdf = chain_urdf(links);
         let model = load_urdf(&urdf, &ModelOptions::default()).expect("the chain loads");
         let mut ws = Workspace::new(&model);
         let q = q0(model.dof());
         let opts = LinearizeOptions::default();
-        // Enough repetitions for about 0.3 s per size, at least 3.
-        let probe = Instant::now();
-        std::hint::black_box(linearize(&model, &mut ws, &q, &opts).expect("linearizes"));
-        let once = probe.elapsed().as_secs_f64();
-        let reps = ((0.3 / once) as usize).clamp(3, 2000);
-        let mut best_lin = f64::INFINITY;
-        for _ in 0..reps {
-            let t = Instant::now();
+        let load = time(3, || {
+            std::hint::black_box(load_urdf(&urdf, &ModelOptions::default()).expect("loads"));
+        });
+        let lin = time(3, || {
             std::hint::black_box(linearize(&model, &mut ws, &q, &opts).expect("linearizes"));
-            best_lin = best_lin.min(t.elapsed().as_secs_f64());
-        }
-        let mut best_whole = f64::INFINITY;
-        for _ in 0..reps {
-            let t = Instant::now();
+        });
+        let whole = time(3, || {
             std::hint::black_box(whole_call(&urdf));
-            best_whole = best_whole.min(t.elapsed().as_secs_f64());
-        }
+        });
         println!(
-            "links {links:5}  states {:5}  linearize {:10.3} ms  whole call {:10.3} ms  (best of {reps})",
+            "{links:5}  {:6}   {:9.3}, {:9.3}   {:9.3}, {:9.3}   {:9.3}, {:9.3}",
             2 * links,
-            best_lin * 1e3,
-            best_whole * 1e3
+            load.0 * 1e3,
+            load.1 * 1e3,
+            lin.0 * 1e3,
+            lin.1 * 1e3,
+            whole.0 * 1e3,
+            whole.1 * 1e3
         );
-        rows.push((links, best_lin, best_whole));
+        rows.push((links, [load.1, lin.1, whole.1]));
     }
     for w in rows.windows(2) {
         let (a, b) = (&w[0], &w[1]);
         let dn = (b.0 as f64 / a.0 as f64).ln();
+        let slope = |i: usize| (b.1[i] / a.1[i]).ln() / dn;
         println!(
-            "slope {:4} -> {:4}: linearize {:.2}, whole call {:.2}",
+            "CPU-time slope {:4} -> {:4}: load {:.2}, linearize {:.2}, whole call {:.2}",
             a.0,
             b.0,
-            (b.1 / a.1).ln() / dn,
-            (b.2 / a.2).ln() / dn
+            slope(0),
+            slope(1),
+            slope(2)
         );
     }
 }

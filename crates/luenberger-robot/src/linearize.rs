@@ -126,8 +126,8 @@ pub fn linearize(
     };
     let measured_idx = measured_indices(model, options.measured.as_deref())?;
 
-    let mut a = DMatrix::zeros(2 * n, 2 * n);
-    let mut b = DMatrix::zeros(2 * n, n);
+    let mut a = zeros(2 * n, 2 * n);
+    let mut b = zeros(2 * n, n);
     let qdd0 = if !applies(model) {
         // Mimic followers couple tree joints through one coordinate: the dense path.
         aba_derivatives(model, ws, q0, &qd0, &tau0, options.damping)?;
@@ -158,7 +158,7 @@ pub fn linearize(
             reason: "the joint-space dynamics overflow f64 at this operating point (the linearization would have non-finite entries); use smaller velocities or forces".to_string(),
         });
     }
-    let mut c = DMatrix::zeros(measured_idx.len(), 2 * n);
+    let mut c = zeros(measured_idx.len(), 2 * n);
     for (r, &i) in measured_idx.iter().enumerate() {
         c[(r, i)] = 1.0;
     }
@@ -172,7 +172,8 @@ pub fn linearize(
     let op = OperatingPoint { x: x0, u: tau0, y: y0, drift };
     let equilibrium = op.is_equilibrium();
     let drift_norm_inf = op.drift.amax();
-    let system = ContinuousStateSpace::new(a, b, c, None)?.with_operating_point(op)?;
+    let d = zeros(measured_idx.len(), n);
+    let system = ContinuousStateSpace::new(a, b, c, Some(d))?.with_operating_point(op)?;
 
     let names: Vec<String> = model.coordinate_names().into_iter().map(str::to_string).collect();
     let friction = (0..n)
@@ -213,6 +214,12 @@ pub fn mass_and_inverse(
     crba_in_place(model, ws);
     invert_mass_in_place(model, ws)?;
     Ok((ws.mass.clone(), ws.minv.clone()))
+}
+
+/// A zero matrix from zeroed memory (`calloc`: the pages of a large one come zero from the
+/// system instead of being cleared first, and a block that stays zero costs no writes).
+fn zeros(rows: usize, cols: usize) -> DMatrix<f64> {
+    DMatrix::from_vec(rows, cols, vec![0.0; rows * cols])
 }
 
 fn measured_indices(model: &Model, measured: Option<&[String]>) -> Result<Vec<usize>> {
