@@ -8,9 +8,12 @@
 //!
 //! Run: `cargo run --release -p luenberger-robot --example time_linearize_chain -- [LINKS...]`
 //! (default 10 30 100 300 1000). With `--once LINKS` it makes one whole call and exits, for a
-//! peak-memory measurement (`/usr/bin/time -v`).
+//! peak-memory measurement (`/usr/bin/time -v`). With `--dense LINKS` it times, once, the dense
+//! derivatives `aba_derivatives` (CRBA, Cholesky inverse, two `n × n` products: what
+//! `linearize` ran before the `O(n²)` path) on the same chain, for a same-run comparison.
 
-use luenberger_robot::{linearize, load_urdf, LinearizeOptions, ModelOptions, Workspace};
+use luenberger_robot::dynamics::derivatives::aba_derivatives;
+use luenberger_robot::{linearize, load_urdf, Damping, LinearizeOptions, ModelOptions, Workspace};
 use nalgebra::DVector;
 use std::time::Instant;
 
@@ -76,6 +79,22 @@ fn main() {
         let t = Instant::now();
         let states = whole_call(&urdf);
         println!("{{\"links\": {links}, \"states\": {states}, \"whole_s\": {}}}", t.elapsed().as_secs_f64());
+        return;
+    }
+    if let Some(i) = args.iter().position(|a| a == "--dense") {
+        let links: usize = args.get(i + 1).and_then(|s| s.parse().ok()).expect("--dense LINKS");
+        let model = load_urdf(&chain_urdf(links), &ModelOptions::default()).expect("the chain loads");
+        let mut ws = Workspace::new(&model);
+        let n = model.dof();
+        let tau = luenberger_robot::dynamics::gravity::gravity(&model, &mut ws, &q0(n)).expect("gravity");
+        let (cpu0, t) = (cpu_seconds(), Instant::now());
+        aba_derivatives(&model, &mut ws, &q0(n), &DVector::zeros(n), &tau, Damping::Viscous)
+            .expect("derivatives");
+        println!(
+            "{{\"links\": {links}, \"dense_derivatives_wall_s\": {}, \"dense_derivatives_cpu_s\": {}}}",
+            t.elapsed().as_secs_f64(),
+            cpu_seconds() - cpu0
+        );
         return;
     }
     let sizes: Vec<usize> = if args.is_empty() {

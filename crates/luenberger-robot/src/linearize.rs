@@ -168,7 +168,8 @@ pub fn linearize(
     let mut drift = DVector::zeros(2 * n);
     drift.rows_mut(0, n).copy_from(&qd0);
     drift.rows_mut(n, n).copy_from(&qdd0);
-    let y0 = &c * &x0;
+    // y0 = C x0: C selects the measured positions.
+    let y0 = DVector::from_iterator(measured_idx.len(), measured_idx.iter().map(|&i| x0[i]));
     let op = OperatingPoint { x: x0, u: tau0, y: y0, drift };
     let equilibrium = op.is_equilibrium();
     let drift_norm_inf = op.drift.amax();
