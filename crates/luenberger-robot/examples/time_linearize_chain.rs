@@ -45,16 +45,19 @@ fn cpu_seconds() -> f64 {
     ticks / 100.0
 }
 
-/// Best wall time and CPU time per run of `f`, over at least `reps` runs and 0.5 s of CPU.
+/// Best wall time and CPU time per run of `f`, over at least `reps` runs and about 0.5 s (the
+/// CPU clock is read only before and after the timed runs).
 fn time<F: FnMut()>(reps: usize, mut f: F) -> (f64, f64) {
-    let mut best = f64::INFINITY;
+    let t = Instant::now();
+    f();
+    let first = t.elapsed().as_secs_f64();
+    let runs = ((0.5 / first) as usize).clamp(reps, 20_000);
+    let mut best = first;
     let cpu0 = cpu_seconds();
-    let mut runs = 0usize;
-    while runs < reps || cpu_seconds() - cpu0 < 0.5 {
+    for _ in 0..runs {
         let t = Instant::now();
         f();
         best = best.min(t.elapsed().as_secs_f64());
-        runs += 1;
     }
     (best, (cpu_seconds() - cpu0) / runs as f64)
 }

@@ -13,7 +13,7 @@
 //! term `ẋ(x0, u0) = [q̇0; q̈0]` is kept in [`luenberger::OperatingPoint::drift`] and
 //! [`Linearization::equilibrium`] is false, so `ẋ_dev = A x_dev + B u_dev + drift`.
 
-use crate::dynamics::articulated::{applies, linearize_tree};
+use crate::dynamics::articulated::linearize_tree;
 use crate::dynamics::crba::{crba_in_place, invert_mass_in_place};
 use crate::dynamics::derivatives::{aba_derivatives, Damping};
 use crate::dynamics::gravity::gravity;
@@ -128,22 +128,23 @@ pub fn linearize(
 
     let mut a = zeros(2 * n, 2 * n);
     let mut b = zeros(2 * n, n);
-    let qdd0 = if !applies(model) {
-        // Mimic followers couple tree joints through one coordinate: the dense path.
-        aba_derivatives(model, ws, q0, &qd0, &tau0, options.damping)?;
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
+    // O(n²): the articulated-body factorization of M(q), written straight into A and B.
+    check_workspace(model, ws)?;
+    expand_positions(model, q0, &mut ws.qt);
+    expand_rates(model, &qd0, &mut ws.vt);
+    let qdd0 = match linearize_tree(model, ws, tau0.as_slice(), options.damping, &mut a, &mut b)? {
+        Some(qdd) => DVector::from_vec(qdd),
+        None => {
+            // Mimic followers couple tree joints through one coordinate: the dense path.
+            aba_derivatives(model, ws, q0, &qd0, &tau0, options.damping)?;
+            for i in 0..n {
+                a[(i, n + i)] = 1.0;
+            }
+            a.view_mut((n, 0), (n, n)).copy_from(&ws.dqdd_dq);
+            a.view_mut((n, n), (n, n)).copy_from(&ws.dqdd_dv);
+            b.view_mut((n, 0), (n, n)).copy_from(&ws.minv);
+            ws.qdd.clone()
         }
-        a.view_mut((n, 0), (n, n)).copy_from(&ws.dqdd_dq);
-        a.view_mut((n, n), (n, n)).copy_from(&ws.dqdd_dv);
-        b.view_mut((n, 0), (n, n)).copy_from(&ws.minv);
-        ws.qdd.clone()
-    } else {
-        // O(n²): the articulated-body factorization of M(q), written straight into A and B.
-        check_workspace(model, ws)?;
-        expand_positions(model, q0, &mut ws.qt);
-        expand_rates(model, &qd0, &mut ws.vt);
-        DVector::from_vec(linearize_tree(model, ws, tau0.as_slice(), options.damping, &mut a, &mut b)?)
     };
     // Finite inputs whose dynamics overflow f64 (e.g. q̇0 = 1e200: the Coriolis terms are
     // quadratic in it): blame the operating point, not "matrix A has a non-finite entry".

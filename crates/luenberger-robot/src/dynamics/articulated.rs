@@ -21,7 +21,7 @@ struct Tree {
     start: Vec<usize>,
     children: Vec<usize>,
     /// Last joint of the subtree of `k`: every subtree is the contiguous range `k..=last[k]`
-    /// (depth-first order, as the URDF loader builds it; see [`applies`]).
+    /// (depth-first order, as the URDF loader builds it).
     last: Vec<usize>,
 }
 
@@ -67,14 +67,6 @@ impl Tree {
         });
         contiguous.then_some(Tree { start, children, last })
     }
-}
-
-/// True when [`linearize_tree`] applies to `model`: no mimic followers, tree joint `k` drives
-/// coordinate `k`, and every subtree is a contiguous range of joints (depth-first order).
-pub(crate) fn applies(model: &Model) -> bool {
-    !model.has_followers
-        && model.joints.iter().enumerate().all(|(k, j)| j.coordinate == k && j.multiplier == 1.0)
-        && Tree::new(model).is_some()
 }
 
 /// Articulated-body factorization of `M(q)` from the world-frame kinematics in `ws` (`ws.s`,
@@ -203,7 +195,9 @@ fn solve_block(
 /// The linearization's dynamic blocks for a model without mimic followers, in `O(n²)` time and
 /// no `n × n` scratch: with `n` coordinates, writes `∂q̈/∂q` into `a[n.., ..n]`, `∂q̈/∂q̇` into
 /// `a[n.., n..]` and `M⁻¹` into `b[n.., ..]` (`a` is `2n × 2n`, `b` is `2n × n`, both zero on
-/// entry), and returns `q̈` at `(ws.qt, ws.vt)` under the joint forces `tau`.
+/// entry), and returns `q̈` at `(ws.qt, ws.vt)` under the joint forces `tau`. Returns `None`,
+/// with nothing written, for a model it does not apply to: mimic followers, a tree joint that is
+/// not coordinate `k`, or subtrees that are not contiguous ranges of joints.
 ///
 /// `ws.qt` and `ws.vt` must hold the point (tree order is coordinate order without followers).
 pub(crate) fn linearize_tree(
@@ -213,13 +207,13 @@ pub(crate) fn linearize_tree(
     damping: Damping,
     a: &mut DMatrix<f64>,
     b: &mut DMatrix<f64>,
-) -> Result<Vec<f64>> {
+) -> Result<Option<Vec<f64>>> {
     let n = model.joints.len();
-    let tree = Tree::new(model).filter(|_| applies(model)).ok_or_else(|| RobotError::InvalidValue {
-        what: "model layout".into(),
-        value: n as f64,
-        reason: "the O(n²) linearization needs a depth-first tree without mimic followers".into(),
-    })?;
+    let one_to_one = model.joints.iter().enumerate().all(|(k, j)| j.coordinate == k && j.multiplier == 1.0);
+    if model.has_followers || !one_to_one {
+        return Ok(None);
+    }
+    let Some(tree) = Tree::new(model) else { return Ok(None) };
     let parent: Vec<Option<usize>> = model.joints.iter().map(|j| j.parent).collect();
     let viscous: Vec<f64> = model
         .joints
@@ -289,5 +283,5 @@ pub(crate) fn linearize_tree(
         solve_block(&f, &mut w, &mut acc, bb, ld, n..2 * n, &mut pad);
         debug_assert!(count <= LANES);
     }
-    Ok(qdd)
+    Ok(Some(qdd))
 }
