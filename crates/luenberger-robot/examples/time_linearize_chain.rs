@@ -10,7 +10,8 @@
 //! (default 10 30 100 300 1000). With `--once LINKS` it makes one whole call and exits, for a
 //! peak-memory measurement (`/usr/bin/time -v`). With `--dense LINKS` it times, once, the dense
 //! derivatives `aba_derivatives` (CRBA, Cholesky inverse, two `n × n` products: what
-//! `linearize` ran before the `O(n²)` path) on the same chain, for a same-run comparison.
+//! `linearize` ran before the `O(n²)` path) on the same chain, the first call and then the
+//! best of repeated calls, beside `linearize`, for a same-run comparison.
 
 use luenberger_robot::dynamics::derivatives::aba_derivatives;
 use luenberger_robot::{linearize, load_urdf, Damping, LinearizeOptions, ModelOptions, Workspace};
@@ -90,13 +91,24 @@ fn main() {
         let mut ws = Workspace::new(&model);
         let n = model.dof();
         let tau = luenberger_robot::dynamics::gravity::gravity(&model, &mut ws, &q0(n)).expect("gravity");
+        let q = q0(n);
         let (cpu0, t) = (cpu_seconds(), Instant::now());
-        aba_derivatives(&model, &mut ws, &q0(n), &DVector::zeros(n), &tau, Damping::Viscous)
+        aba_derivatives(&model, &mut ws, &q, &DVector::zeros(n), &tau, Damping::Viscous)
             .expect("derivatives");
+        let (first_wall, first_cpu) = (t.elapsed().as_secs_f64(), cpu_seconds() - cpu0);
+        let zero = DVector::zeros(n);
+        let (best, cpu) = time(3, || {
+            aba_derivatives(&model, &mut ws, &q, &zero, &tau, Damping::Viscous).expect("derivatives");
+        });
+        let lin = time(3, || {
+            std::hint::black_box(
+                linearize(&model, &mut ws, &q, &LinearizeOptions::default()).expect("linearizes"),
+            );
+        });
         println!(
-            "{{\"links\": {links}, \"dense_derivatives_wall_s\": {}, \"dense_derivatives_cpu_s\": {}}}",
-            t.elapsed().as_secs_f64(),
-            cpu_seconds() - cpu0
+            "{{\"links\": {links}, \"dense_first_wall_s\": {first_wall}, \"dense_first_cpu_s\": {first_cpu}, \
+             \"dense_best_s\": {best}, \"dense_cpu_per_run_s\": {cpu}, \"linearize_best_s\": {}, \"linearize_cpu_per_run_s\": {}}}",
+            lin.0, lin.1
         );
         return;
     }

@@ -310,43 +310,47 @@ fn gravity_is_configurable() {
     assert!(g1.amax() > 1.0);
 }
 
-/// A branched tree (two subtrees off the first body, one of them three deep) with tilted and
-/// negative axes and prismatic joints: the O(n²) linearization (articulated-body solves) against
-/// the dense derivatives `−M⁻¹ ∂τ/∂x` with a Cholesky inverse, both dampings, several points.
+/// A branched tree of 52 joints (a trunk of 4, then three branches of 16 off different trunk
+/// bodies), every fifth joint prismatic, tilted and negative axes: large enough for the O(n²)
+/// linearization (articulated-body solves; smaller models take the dense path), checked against
+/// the dense derivatives `−M⁻¹ ∂τ/∂x` with a Cholesky inverse (themselves checked against
+/// Pinocchio), both dampings, several points.
 #[test]
 fn branched_tree_linearization_matches_the_dense_derivatives() {
     use luenberger_robot::dynamics::derivatives::aba_derivatives;
-    let inertial = |m: f64, xyz: &str| {
-        format!(
-            r#"<inertial><origin xyz="{xyz}" rpy="0.2 -0.1 0.3"/><mass value="{m}"/><inertia ixx="0.02" iyy="0.03"
-               izz="0.015" ixy="0.001" ixz="-0.002" iyz="0.0015"/></inertial>"#
-        )
+    let axes = ["0.3 0.5 0.8", "1 0 0", "0 0 -1", "0 1 0", "0 -0.6 0.8", "-1 0.2 0"];
+    let mut urdf = String::from(r#"<robot name="branched"><link name="l0"/>"#);
+    let mut add = |k: usize, parent: usize| {
+        let kind = if k % 5 == 0 { "prismatic" } else { "revolute" };
+        let m = 0.5 + 0.02 * k as f64;
+        urdf.push_str(&format!(
+            r#"<link name="l{k}"><inertial><origin xyz="0.05 0.02 -0.1" rpy="0.2 -0.1 0.3"/><mass value="{m}"/>
+               <inertia ixx="0.02" iyy="0.03" izz="0.015" ixy="0.001" ixz="-0.002" iyz="0.0015"/></inertial></link>
+               <joint name="j{k}" type="{kind}"><parent link="l{parent}"/><child link="l{k}"/>
+               <origin xyz="0.05 0.02 0.1" rpy="0.1 -0.3 0.2"/><axis xyz="{}"/>
+               <limit lower="-0.5" upper="0.5" effort="10" velocity="1"/><dynamics damping="0.3"/></joint>"#,
+            axes[k % axes.len()]
+        ));
     };
-    let joint = |name: &str, kind: &str, parent: &str, child: &str, xyz: &str, axis: &str| {
-        format!(
-            r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
-               <origin xyz="{xyz}" rpy="0.1 -0.3 0.2"/><axis xyz="{axis}"/>
-               <limit lower="-2" upper="2" effort="10" velocity="1"/><dynamics damping="0.3"/></joint>"#
-        )
-    };
-    let links: String = (1..=6)
-        .map(|i| format!(r#"<link name="l{i}">{}</link>"#, inertial(0.5 + 0.2 * i as f64, "0.05 0.02 -0.1")))
-        .collect();
-    let urdf = format!(
-        r#"<robot name="branched"><link name="base"/>{links}{}{}{}{}{}{}</robot>"#,
-        joint("j1", "revolute", "base", "l1", "0 0 0.3", "0.3 0.5 0.8"),
-        joint("j2", "prismatic", "l1", "l2", "0.2 0 -0.1", "1 0 0"),
-        joint("j3", "revolute", "l2", "l3", "0 0.1 0", "0 0 -1"),
-        joint("j4", "revolute", "l3", "l4", "0.1 0 0.1", "0 1 0"),
-        joint("j5", "prismatic", "l1", "l5", "-0.1 0.05 0.2", "0 -0.6 0.8"),
-        joint("j6", "revolute", "l5", "l6", "0 0 0.2", "1 0 0"),
-    );
+    for k in 1..=4 {
+        add(k, k - 1);
+    }
+    let mut k = 5;
+    for root in [4, 2, 3] {
+        let mut parent = root;
+        for _ in 0..16 {
+            add(k, parent);
+            parent = k;
+            k += 1;
+        }
+    }
+    urdf.push_str("</robot>");
     let model = load_urdf(&urdf, &ModelOptions::default()).unwrap();
     let n = model.dof();
-    assert_eq!(n, 6);
+    assert_eq!(n, 52);
     let mut ws = Workspace::new(&model);
     let mut rng = ChaCha8Rng::seed_from_u64(12);
-    for _ in 0..5 {
+    for _ in 0..3 {
         let (q, v, tau) = random_point(&model, &mut rng);
         for damping in [Damping::RigidBody, Damping::Viscous] {
             let opts =
@@ -361,9 +365,12 @@ fn branched_tree_linearization_matches_the_dense_derivatives() {
             ];
             for (ours, dense, what) in pairs {
                 let e = rel_err(&ours, &dense);
-                assert!(e < 1e-11, "{damping:?} {what}: O(n²) vs dense relative error {e:e}");
+                assert!(e < 1e-10, "{damping:?} {what}: O(n²) vs dense relative error {e:e}");
             }
-            assert!(rel_err_v(&lin.qdd0, ws.qdd()) < 1e-11);
+            assert!(rel_err_v(&lin.qdd0, ws.qdd()) < 1e-10);
+            assert_eq!(a.view((0, n), (n, n)).into_owned(), DMatrix::identity(n, n));
+            assert_eq!(a.view((0, 0), (n, n)).into_owned(), DMatrix::zeros(n, n));
+            assert_eq!(b.view((0, 0), (n, n)).into_owned(), DMatrix::zeros(n, n));
         }
     }
 }

@@ -1,8 +1,9 @@
 //! Agreement with Pinocchio 4.1 (fixtures from tools/gen_pinocchio_fixtures.py) on M(q), RNEA,
 //! g(q), nonlinear effects, ABA, RNEA derivatives and ABA derivatives, to 1e-9 relative, at 24
 //! random configurations per robot: Panda (fingers locked), UR5, double pendulum. The
-//! linearization's blocks (`∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` from the articulated-body factorization,
-//! not from the dense derivatives) are checked against the same references.
+//! linearization's blocks (`∂q̈/∂q`, `∂q̈/∂q̇`, `M⁻¹`) are checked against the same references
+//! (at these sizes `linearize` takes the dense derivatives; the O(n²) path is checked against
+//! them on a 52-joint tree in `tests/linearization.rs`).
 
 mod common;
 

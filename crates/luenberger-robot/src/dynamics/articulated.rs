@@ -15,6 +15,12 @@ use crate::model::Model;
 use crate::workspace::Workspace;
 use nalgebra::{DMatrix, Vector6};
 
+/// Below this many coordinates the dense derivatives (`n × n` products, `O(n³)`) are faster
+/// than the `O(n)` solves' fixed costs: on serial chains, 12:44 UTC 17 Dec, the dense
+/// derivatives took 5.0 / 13.0 / 45.7 / 231 µs at 7 / 16 / 30 / 60 joints and this path
+/// 8.2 / 22.5 / 60.7 / 198 µs (`time_linearize_chain --dense N`).
+pub(crate) const DENSE_BELOW: usize = 48;
+
 /// The tree's shape as the passes below read it.
 struct Tree {
     /// Children of joint `k`: `children[start[k]..start[k + 1]]`.
@@ -210,7 +216,7 @@ pub(crate) fn linearize_tree(
 ) -> Result<Option<Vec<f64>>> {
     let n = model.joints.len();
     let one_to_one = model.joints.iter().enumerate().all(|(k, j)| j.coordinate == k && j.multiplier == 1.0);
-    if model.has_followers || !one_to_one {
+    if model.has_followers || !one_to_one || n < DENSE_BELOW {
         return Ok(None);
     }
     let Some(tree) = Tree::new(model) else { return Ok(None) };
