@@ -321,7 +321,7 @@ fn branched_tree_linearization_matches_the_dense_derivatives() {
     let axes = ["0.3 0.5 0.8", "1 0 0", "0 0 -1", "0 1 0", "0 -0.6 0.8", "-1 0.2 0"];
     let mut urdf = String::from(r#"<robot name="branched"><link name="l0"/>"#);
     let mut add = |k: usize, parent: usize| {
-        let kind = if k % 5 == 0 { "prismatic" } else { "revolute" };
+        let kind = if k.is_multiple_of(5) { "prismatic" } else { "revolute" };
         let m = 0.5 + 0.02 * k as f64;
         urdf.push_str(&format!(
             r#"<link name="l{k}"><inertial><origin xyz="0.05 0.02 -0.1" rpy="0.2 -0.1 0.3"/><mass value="{m}"/>
