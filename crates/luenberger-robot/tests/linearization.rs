@@ -309,3 +309,68 @@ fn gravity_is_configurable() {
     assert!(rel_err_v(&g1, &(-g2)) < 1e-14);
     assert!(g1.amax() > 1.0);
 }
+
+/// A branched tree of 52 joints (a trunk of 4, then three branches of 16 off different trunk
+/// bodies), every fifth joint prismatic, tilted and negative axes: large enough for the O(n²)
+/// linearization (articulated-body solves; smaller models take the dense path), checked against
+/// the dense derivatives `−M⁻¹ ∂τ/∂x` with a Cholesky inverse (themselves checked against
+/// Pinocchio), both dampings, several points.
+#[test]
+fn branched_tree_linearization_matches_the_dense_derivatives() {
+    use luenberger_robot::dynamics::derivatives::aba_derivatives;
+    let axes = ["0.3 0.5 0.8", "1 0 0", "0 0 -1", "0 1 0", "0 -0.6 0.8", "-1 0.2 0"];
+    let mut urdf = String::from(r#"<robot name="branched"><link name="l0"/>"#);
+    let mut add = |k: usize, parent: usize| {
+        let kind = if k.is_multiple_of(5) { "prismatic" } else { "revolute" };
+        let m = 0.5 + 0.02 * k as f64;
+        urdf.push_str(&format!(
+            r#"<link name="l{k}"><inertial><origin xyz="0.05 0.02 -0.1" rpy="0.2 -0.1 0.3"/><mass value="{m}"/>
+               <inertia ixx="0.02" iyy="0.03" izz="0.015" ixy="0.001" ixz="-0.002" iyz="0.0015"/></inertial></link>
+               <joint name="j{k}" type="{kind}"><parent link="l{parent}"/><child link="l{k}"/>
+               <origin xyz="0.05 0.02 0.1" rpy="0.1 -0.3 0.2"/><axis xyz="{}"/>
+               <limit lower="-0.5" upper="0.5" effort="10" velocity="1"/><dynamics damping="0.3"/></joint>"#,
+            axes[k % axes.len()]
+        ));
+    };
+    for k in 1..=4 {
+        add(k, k - 1);
+    }
+    let mut k = 5;
+    for root in [4, 2, 3] {
+        let mut parent = root;
+        for _ in 0..16 {
+            add(k, parent);
+            parent = k;
+            k += 1;
+        }
+    }
+    urdf.push_str("</robot>");
+    let model = load_urdf(&urdf, &ModelOptions::default()).unwrap();
+    let n = model.dof();
+    assert_eq!(n, 52);
+    let mut ws = Workspace::new(&model);
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    for _ in 0..3 {
+        let (q, v, tau) = random_point(&model, &mut rng);
+        for damping in [Damping::RigidBody, Damping::Viscous] {
+            let opts =
+                LinearizeOptions { qd0: Some(v.clone()), tau0: Some(tau.clone()), measured: None, damping };
+            let lin = linearize(&model, &mut ws, &q, &opts).unwrap();
+            let (a, b) = (lin.system.a().clone(), lin.system.b().clone());
+            aba_derivatives(&model, &mut ws, &q, &v, &tau, damping).unwrap();
+            let pairs = [
+                (a.view((n, 0), (n, n)).into_owned(), ws.dqdd_dq().clone(), "dqdd/dq"),
+                (a.view((n, n), (n, n)).into_owned(), ws.dqdd_dv().clone(), "dqdd/dv"),
+                (b.view((n, 0), (n, n)).into_owned(), ws.minv().clone(), "Minv"),
+            ];
+            for (ours, dense, what) in pairs {
+                let e = rel_err(&ours, &dense);
+                assert!(e < 1e-10, "{damping:?} {what}: O(n²) vs dense relative error {e:e}");
+            }
+            assert!(rel_err_v(&lin.qdd0, ws.qdd()) < 1e-10);
+            assert_eq!(a.view((0, n), (n, n)).into_owned(), DMatrix::identity(n, n));
+            assert_eq!(a.view((0, 0), (n, n)).into_owned(), DMatrix::zeros(n, n));
+            assert_eq!(b.view((0, 0), (n, n)).into_owned(), DMatrix::zeros(n, n));
+        }
+    }
+}
