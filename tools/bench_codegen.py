@@ -24,9 +24,11 @@ best of REPEAT runs is kept; ns/step and the ratio to the fixed-size Rust runtim
 the checksums, which must agree (same arithmetic), are compared.
 
 Runs are short and many (default 20 000 periods, best of 50) so that the best run is one the
-scheduler left alone on a shared machine.
+scheduler left alone on a shared machine, and the variants of a design are run in turn, ROUNDS
+times (default 5), keeping each one's best: on a loaded machine the load drifts within seconds,
+and interleaving puts every variant through the same spells of it before they are compared.
 
-Run:  python3 tools/bench_codegen.py [--steps N] [--repeat R] [--cc CC] [--cxx CXX]
+Run:  python3 tools/bench_codegen.py [--steps N] [--repeat R] [--rounds K] [--cc CC] [--cxx CXX]
 """
 
 import argparse
@@ -205,11 +207,12 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=20_000, help="periods per timed run")
     ap.add_argument("--repeat", type=int, default=50, help="timed runs per variant; the best is kept")
+    ap.add_argument("--rounds", type=int, default=5, help="interleaved rounds over the variants; each keeps its best")
     ap.add_argument("--cc", default=os.environ.get("CC", "cc"))
     ap.add_argument("--cxx", default=os.environ.get("CXX", "c++"))
     args = ap.parse_args()
-    if args.steps <= 0 or args.repeat <= 0:
-        sys.exit("--steps and --repeat must be positive")
+    if args.steps <= 0 or args.repeat <= 0 or args.rounds <= 0:
+        sys.exit("--steps, --repeat and --rounds must be positive")
     for tool in (args.cc, args.cxx, "cargo"):
         if shutil.which(tool) is None:
             sys.exit(f"{tool} not found")
@@ -236,24 +239,33 @@ def main():
                 run([args.cc, *C_FLAGS, *opt, f"{n}_observer.c", "bench.c", "-lm", "-o", f"bench_{tag}"],
                     cwd=out / "c")
                 run([args.cxx, *CXX_FLAGS, *opt, "bench.cpp", "-o", f"bench_{tag}"], cwd=out / "cpp")
-            rust = json.loads(run([str(timer), str(spec_path), "--steps", str(args.steps),
-                                   "--repeat", str(args.repeat)]))
             kind = "controller" if ctl else "observer"
-            row = {"design": label, "step": f"{kind} step", "rust_fixed_ns": rust[f"fixed_{kind}_ns"],
-                   "rust_dyn_ns": rust[f"dyn_{kind}_ns"]}
-            sums = {"rust": rust[f"fixed_{kind}_checksum"], "rust_dyn": rust[f"dyn_{kind}_checksum"]}
+            row = {"design": label, "step": f"{kind} step"}
+            sums = {}
+
+            def keep(key, ns):
+                row[key] = min(row.get(key, float("inf")), ns)
+
+            for _ in range(args.rounds):
+                rust = json.loads(run([str(timer), str(spec_path), "--steps", str(args.steps),
+                                       "--repeat", str(args.repeat)]))
+                keep("rust_fixed_ns", rust[f"fixed_{kind}_ns"])
+                keep("rust_dyn_ns", rust[f"dyn_{kind}_ns"])
+                sums["rust"], sums["rust_dyn"] = rust[f"fixed_{kind}_checksum"], rust[f"dyn_{kind}_checksum"]
+                for tag, _ in PROFILES:
+                    for lang in ("c", "cpp"):
+                        ns, acc = run([str(out / lang / f"bench_{tag}"), str(args.steps), str(args.repeat)]).split()
+                        keep(f"{lang}_{tag}_ns", float(ns))
+                        sums[f"{lang}_{tag}"] = float(acc)
             for tag, _ in PROFILES:
                 for lang in ("c", "cpp"):
-                    ns, acc = run([str(out / lang / f"bench_{tag}"), str(args.steps), str(args.repeat)]).split()
-                    row[f"{lang}_{tag}_ns"] = float(ns)
-                    row[f"{lang}_{tag}_over_rust"] = float(ns) / row["rust_fixed_ns"]
-                    sums[f"{lang}_{tag}"] = float(acc)
+                    row[f"{lang}_{tag}_over_rust"] = row[f"{lang}_{tag}_ns"] / row["rust_fixed_ns"]
             ref = sums["rust"]
             row["checksums_agree"] = all(abs(v - ref) <= CHECKSUM_RTOL * max(abs(ref), 1.0) for v in sums.values())
             row["checksums"] = sums
             results.append(row)
     print(f"machine: {platform.machine()}, load average {os.getloadavg()[0]:.2f}; "
-          f"{args.steps} steps, best of {args.repeat}")
+          f"{args.steps} steps, best of {args.repeat}, {args.rounds} interleaved rounds")
     print(f"C:   {version(args.cc)}; {args.cc} {' '.join(C_FLAGS)} + O2: -O2, O3: -O3 -DNDEBUG")
     print(f"C++: {version(args.cxx)}; {args.cxx} {' '.join(CXX_FLAGS)} + the same (Eigen fixed-size)")
     print("Rust: luenberger-runtime, cargo --release (fixed-size Observer / ObserverController; Dyn* for reference)")
