@@ -119,10 +119,37 @@ pub fn place<'py>(
     check_forgotten_dt(&p, dt, dt_given)?;
     let opts = place_options(method, maxiter, rtol, alpha, dt.is_some())?;
     let (a, b) = (dmat(&a), dmat(&b));
-    let design = py
-        .detach(|| design_model(a, Some(b), None, dt).and_then(|m| luenberger::state_feedback(&m, &p, &opts)))
-        .map_err(err)?;
-    Ok(PlacementResult::new(py, &design.gain, design.report, dt, None))
+    let (gain, report) = match dt {
+        // Continuous time: `luenberger::place` and the unstable-pole warning, which is all that
+        // `state_feedback` adds; building (and cloning) a model around A and B would only be
+        // thrown away. Both validate A and B the same way.
+        None => py.detach(|| continuous_state_feedback(&a, &b, &p, &opts)),
+        Some(_) => py
+            .detach(|| {
+                design_model(a, Some(b), None, dt).and_then(|m| luenberger::state_feedback(&m, &p, &opts))
+            })
+            .map(|d| (d.gain, d.report)),
+    }
+    .map_err(err)?;
+    Ok(PlacementResult::new(py, &gain, report, dt, None))
+}
+
+/// `luenberger::state_feedback` on the continuous model (A, B) without building the model: the
+/// gain and report of `luenberger::place`, with the warning for requested poles that are not
+/// stable in continuous time.
+fn continuous_state_feedback(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    p: &[Complex<f64>],
+    opts: &PlaceOptions,
+) -> luenberger::Result<(DMatrix<f64>, luenberger::PlacementReport)> {
+    let (gain, mut report) = luenberger::place(a, b, p, opts)?;
+    let domain = TimeDomain::Continuous;
+    let unstable: Vec<Complex<f64>> = p.iter().copied().filter(|z| !domain.is_stable(*z)).collect();
+    if !unstable.is_empty() {
+        report.warn(luenberger::PlacementWarning::UnstableControllerPoles { domain, poles: unstable });
+    }
+    Ok((gain, report))
 }
 
 fn observer_form(form: &str) -> PyResult<(ObserverForm, &'static str)> {

@@ -232,3 +232,23 @@ def test_model_builders_match_the_hand_written_matrices_and_refuse_bad_input():
     ):
         with pytest.raises(luenberger.LuenbergerError):
             bad()
+
+
+@pytest.mark.parametrize("poles", [[-1.0, -2.0, -3.0, -4.0], [-1 + 1j, -1 - 1j, 0.5, -3.0]])
+def test_place_array_fast_path_matches_the_general_path(poles):
+    # place(A, B, p) with float64/complex128 arrays skips the Python checks, and in continuous
+    # time the core calls luenberger::place without building a model: same gain, poles, status
+    # and warnings (unstable requested poles included) as the general path (lists, dt=None).
+    rng = np.random.default_rng(3)
+    A, B = rng.standard_normal((4, 4)), rng.standard_normal((4, 2))
+    p = np.array(poles, dtype=complex)
+    fast = luenberger.place(A, B, p)
+    slow = luenberger.place(A.tolist(), B.tolist(), list(poles), dt=None)
+    np.testing.assert_array_equal(fast.gain, slow.gain)
+    np.testing.assert_array_equal(fast.achieved_poles, slow.achieved_poles)
+    assert (fast.status, fast.warnings, fast.dt, fast.method) == (slow.status, slow.warnings, slow.dt, slow.method)
+    assert ("unstable" in fast.status) == any(z.real >= 0 for z in p)
+    with pytest.raises(LuenbergerError):
+        luenberger.place(A[:3], B, p)  # shapes are still checked (by the core)
+    with pytest.raises(LuenbergerError):
+        luenberger.place(A, B, p[:3])
