@@ -37,6 +37,18 @@ fn mat(a: &Array2<'_>) -> DMatrix<f64> {
     DMatrix::from_fn(v.nrows(), v.ncols(), |i, j| v[(i, j)])
 }
 
+/// Hands an owned matrix to numpy without copying: numpy gets nalgebra's column-major buffer as
+/// a Fortran-ordered array (for the large matrices of a linearized robot; small results use
+/// [`to_py`]).
+fn into_py<'py>(py: Python<'py>, m: DMatrix<f64>) -> PyResult<Out2<'py>> {
+    use numpy::ndarray::ShapeBuilder;
+    let (rows, cols) = m.shape();
+    let data: Vec<f64> = m.data.into();
+    let array = numpy::ndarray::Array2::from_shape_vec((rows, cols).f(), data)
+        .map_err(|e| LuenbergerError::new_err(format!("internal error: matrix buffer: {e}")))?;
+    Ok(numpy::PyArray2::from_owned_array(py, array))
+}
+
 fn to_py<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Out2<'py> {
     numpy::ndarray::Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py)
 }

@@ -524,12 +524,13 @@ pub struct Linearization {
 }
 
 impl Linearization {
-    pub(crate) fn new(py: Python<'_>, lin: &luenberger_robot::Linearization) -> PyResult<Self> {
+    /// Takes the linearization by value: its matrices go to numpy without a copy (a 1000-link
+    /// chain's `A` alone is 32 MB).
+    pub(crate) fn new(py: Python<'_>, lin: luenberger_robot::Linearization) -> PyResult<Self> {
         use luenberger_robot::{Damping, Tau0Source};
-        let sys = &lin.system;
-        let n = sys.states();
-        let (m, p) = (sys.inputs(), sys.outputs());
-        let op = sys.operating_point();
+        let (n, m, p) = (lin.system.states(), lin.system.inputs(), lin.system.outputs());
+        let (a, b, c, d, op) = lin.system.into_parts();
+        let op = op.as_ref();
         let vector = |v: Option<&luenberger::DVector<f64>>, len: usize| -> Py<PyArray1<f64>> {
             match v {
                 Some(v) => float_array(py, v.as_slice()).unbind(),
@@ -537,10 +538,10 @@ impl Linearization {
             }
         };
         Ok(Linearization {
-            a: crate::to_py(py, sys.a()).unbind(),
-            b: crate::to_py(py, sys.b()).unbind(),
-            c: crate::to_py(py, sys.c()).unbind(),
-            d: crate::to_py(py, sys.d()).unbind(),
+            a: crate::into_py(py, a)?.unbind(),
+            b: crate::into_py(py, b)?.unbind(),
+            c: crate::into_py(py, c)?.unbind(),
+            d: crate::into_py(py, d)?.unbind(),
             x0: vector(op.map(|o| &o.x), n),
             u0: vector(op.map(|o| &o.u), m),
             y0: vector(op.map(|o| &o.y), p),
@@ -556,8 +557,8 @@ impl Linearization {
                 Damping::Viscous => "viscous",
                 Damping::RigidBody => "rigid_body",
             },
-            coordinates: lin.coordinates.clone(),
-            measured: lin.measured.clone(),
+            coordinates: lin.coordinates,
+            measured: lin.measured,
             friction: lin
                 .friction
                 .iter()

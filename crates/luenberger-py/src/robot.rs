@@ -57,7 +57,7 @@ pub fn linearize_urdf(
         luenberger_robot::linearize(&model, &mut ws, &luenberger::DVector::from_vec(q0), &opts)
     });
     let lin = lin.map_err(|e| LuenbergerError::new_err(e.to_string()))?;
-    Linearization::new(py, &lin)
+    Linearization::new(py, lin)
 }
 
 /// For `tools/bench_python.py`: seconds per call of what `linearize_urdf` runs in Rust (load the

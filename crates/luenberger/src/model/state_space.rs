@@ -120,6 +120,13 @@ macro_rules! common_accessors {
         pub fn outputs(&self) -> usize {
             self.c.nrows()
         }
+        /// Takes the model apart without copying: `(A, B, C, D, operating point)`, for callers
+        /// that hand the matrices on (the Python binding gives them to numpy as they are).
+        pub fn into_parts(
+            self,
+        ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, Option<OperatingPoint>) {
+            (self.a, self.b, self.c, self.d, self.operating_point)
+        }
         /// The operating point the model was linearized around, if any.
         pub fn operating_point(&self) -> Option<&OperatingPoint> {
             self.operating_point.as_ref()
