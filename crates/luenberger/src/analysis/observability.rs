@@ -403,7 +403,16 @@ fn kalman_size(what: &'static str, rows: usize, cols: usize) -> Result<()> {
 /// would leave the safe range of the decompositions (see [`linalg::SAFE_EXPONENT`]); then `σ` is
 /// the power of two at or above `‖A‖_F`, so `‖Â‖₂ ≤ 1` and no block can overflow. Returns the
 /// singular values (descending) and `σ`.
-fn kalman_singular_values(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<(Vec<f64>, f64)> {
+///
+/// With an unscaled Hessenberg form `(Qᵀ A Q, C Q)` of the pair at hand (`form`), the blocks are
+/// `C Q (Qᵀ A Q)^k = C A^k Q` (the same singular values), formed with the Hessenberg matrix and
+/// folded into one triangular factor as they come (see `PbhForm::kalman_triangle`): half the
+/// products and no stack.
+fn kalman_singular_values(
+    a: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    form: Option<&linalg::pbh::PbhForm>,
+) -> Result<(Vec<f64>, f64)> {
     let n = a.nrows();
     let limit = 2f64.powi(linalg::SAFE_EXPONENT);
     let c_abs = c.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
@@ -415,6 +424,9 @@ fn kalman_singular_values(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<(Vec<f64
     // factor whenever the next block would not fit.
     let capacity = 2 * n + p;
     let attempt = |sigma: f64| -> Option<DMatrix<f64>> {
+        if let Some(form) = form.filter(|f| f.is_unscaled()) {
+            return form.kalman_triangle(sigma, c_scale, limit);
+        }
         let a_hat = if sigma == 1.0 { a.clone() } else { a / sigma };
         let mut acc = DMatrix::<f64>::zeros(capacity, n);
         let mut rows = 0usize;
@@ -593,9 +605,21 @@ pub fn pbh_modes(
     stability_margin: f64,
 ) -> Result<Vec<ModeReport>> {
     check_pair(a, "C", c, false)?;
+    let form = linalg::pbh::PbhForm::new(a, c)?;
+    pbh_modes_of(&form, a, c, domain, tolerance, stability_margin)
+}
+
+/// [`pbh_modes`] on the Hessenberg form `form` of `(a, c)` (checked by the caller).
+fn pbh_modes_of(
+    form: &linalg::pbh::PbhForm,
+    a: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    domain: TimeDomain,
+    tolerance: Option<f64>,
+    stability_margin: f64,
+) -> Result<Vec<ModeReport>> {
     // `rel · (‖[A; C]‖_F + |λ|)`, summed term by term: the norm alone may overflow.
     let scaled = linalg::scaled_frobenius(DEFAULT_RELATIVE_TOLERANCE, a.iter().chain(c.iter()));
-    let form = linalg::pbh::PbhForm::new(a, c)?;
     let eigenvalues = form.eigenvalues()?;
     // Entries near the top of the range of f64 can give an eigenvalue that overflows although
     // every input is finite (found by fuzzing): an error, not a mode at infinity.
@@ -814,13 +838,15 @@ fn analyze_pair(
     } else {
         (original.0, original.1, None)
     };
-    let (kalman_sv, kalman_time_scale) = kalman_singular_values(a, c)?;
+    // One Hessenberg form serves the Kalman singular values and the PBH test of every mode.
+    let form = linalg::pbh::PbhForm::new(a, c)?;
+    let (kalman_sv, kalman_time_scale) = kalman_singular_values(a, c, Some(&form))?;
     let matrix_rank = rank_report_of(kalman_sv, n * c.nrows(), n, n, opts.rank_tolerance)?;
     let stability_tolerance = opts.stability_tolerance.unwrap_or_else(|| {
         linalg::scaled_frobenius(DEFAULT_RELATIVE_TOLERANCE, a.iter()).max(DEFAULT_RELATIVE_TOLERANCE)
     });
     let effective_margin = opts.stability_margin + stability_tolerance;
-    let modes = pbh_modes(a, c, domain, opts.pbh_tolerance, effective_margin)?;
+    let modes = pbh_modes_of(&form, a, c, domain, opts.pbh_tolerance, effective_margin)?;
     // Observability of (A, C) is that of (αA, γC) for any α, γ ≠ 0. With the default tolerance the
     // staircase decides on A and C each scaled by a power of two to unit size, so that its
     // tolerance `√eps·max(‖A‖, ‖C‖, 1)` is relative to both and the verdict does not depend on the
@@ -1165,17 +1191,32 @@ fn jacobi_left_singular(r: &DMatrix<f64>) -> Result<(Vec<f64>, DMatrix<f64>)> {
     Ok((order.iter().map(|&k| norms[k]).collect(), u))
 }
 
+/// `xᵀ y` in four partial sums (which the compiler may keep in parallel).
+fn dot4(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let tail: f64 = xc.remainder().iter().zip(yc.remainder()).map(|(a, b)| a * b).sum();
+    for (a, b) in xc.zip(yc) {
+        for t in 0..4 {
+            acc[t] += a[t] * b[t];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 impl RowCompression {
     /// `M[k.., from..] ← Uᵀ M[k.., from..]` (the columns before `from` must be zero in rows `k..`).
     fn apply_left(&self, m: &mut DMatrix<f64>, k: usize, from: usize) {
-        let rows = m.nrows() - k;
+        let (nrows, ncols) = m.shape();
+        let data = m.as_mut_slice();
         for (j, (v, tau)) in self.reflectors.iter().enumerate() {
             if *tau == 0.0 {
                 continue;
             }
-            for col in from..m.ncols() {
-                let mut c = m.view_mut((k + j, col), (rows - j, 1));
-                let w = tau * v.iter().zip(c.iter()).map(|(a, b)| a * b).sum::<f64>();
+            for col in from..ncols {
+                // Column-major storage: rows k + j.. of column `col` are contiguous.
+                let c = &mut data[col * nrows + k + j..(col + 1) * nrows];
+                let w = tau * dot4(v, c);
                 c.iter_mut().zip(v).for_each(|(e, vi)| *e -= w * vi);
             }
         }
@@ -1191,19 +1232,20 @@ impl RowCompression {
     fn apply_right(&self, m: &mut DMatrix<f64>, k: usize) {
         let nrows = m.nrows();
         let mut w = vec![0.0; nrows];
+        let data = m.as_mut_slice();
         for (j, (v, tau)) in self.reflectors.iter().enumerate() {
             if *tau == 0.0 {
                 continue;
             }
-            // w = M[:, k+j..] v; M[:, k+j..] −= τ w vᵀ.
+            // w = M[:, k+j..] v; M[:, k+j..] −= τ w vᵀ (columns contiguous, column-major).
             w.fill(0.0);
             for (i, vi) in v.iter().enumerate() {
-                let col = m.column(k + j + i);
-                w.iter_mut().zip(col.iter()).for_each(|(wr, e)| *wr += vi * e);
+                let col = &data[(k + j + i) * nrows..(k + j + i + 1) * nrows];
+                w.iter_mut().zip(col).for_each(|(wr, e)| *wr += vi * e);
             }
             for (i, vi) in v.iter().enumerate() {
                 let f = tau * vi;
-                let mut col = m.column_mut(k + j + i);
+                let col = &mut data[(k + j + i) * nrows..(k + j + i + 1) * nrows];
                 col.iter_mut().zip(&w).for_each(|(e, wr)| *e -= f * wr);
             }
         }

@@ -21,18 +21,19 @@ use crate::error::Result;
 use nalgebra::{Complex, DMatrix};
 use rayon::prelude::*;
 
-/// Bound on the inverse-iteration steps for one `σ_min`. Each step costs two triangular solves; a
-/// simple smallest singular value converges in a handful. When the two smallest singular values
-/// are nearly equal the iteration is slow, but every estimate is an upper bound within the cluster
-/// (a Rayleigh quotient), so stopping at the bound costs accuracy only inside that cluster.
-pub const MAX_INVERSE_ITERATIONS: usize = 60;
+/// Bound on the Lanczos steps for one `σ_min` (the dimension of the Krylov space). Each step
+/// costs two triangular solves. A simple smallest singular value converges in a handful; when the
+/// two smallest singular values are nearly equal convergence is slower, but every estimate is an
+/// upper bound within the cluster (a Ritz value), so stopping at the bound costs accuracy only
+/// inside that cluster.
+pub const MAX_LANCZOS_STEPS: usize = 40;
 
-/// The inverse iteration stops when an estimate of `σ_min` improves on the previous one by less
-/// than this fraction. The iteration contracts the error by `(σ₁/σ₂)⁴` per step, so the estimate
-/// is then within about this fraction of `σ_min` (the margins are reported, and decided against
-/// `√eps`-relative tolerances, to far fewer digits). Measured at 500 states: about 14 steps per
-/// mode at `1e-11`, the solves then cost three times the QR.
-pub const INVERSE_ITERATION_TOLERANCE: f64 = 1e-8;
+/// The Lanczos iteration stops when the estimate of `σ_min` improves on the previous one by less
+/// than this fraction. The margins are reported, and decided against `√eps`-relative tolerances,
+/// to far fewer digits. Measured at 500 states (random `A/√n`, two outputs): plain inverse
+/// iteration took 10.8 steps per mode on average at this tolerance, Lanczos from the
+/// condition-estimator start takes about half that (see `docs/performance.md`).
+pub const LANCZOS_TOLERANCE: f64 = 1e-8;
 
 /// Below this many states the modes are evaluated on one thread (the parallel split costs more
 /// than it saves).
@@ -65,6 +66,12 @@ pub(crate) struct PbhWork {
     di: Vec<f64>,
     xr: Vec<f64>,
     xi: Vec<f64>,
+    /// The Lanczos basis: `MAX_LANCZOS_STEPS + 1` vectors of length `n`, split parts.
+    qr: Vec<f64>,
+    qi: Vec<f64>,
+    /// The Lanczos tridiagonal: diagonal and off-diagonal.
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
 }
 
 impl PbhWork {
@@ -81,6 +88,10 @@ impl PbhWork {
             di: v(p * n),
             xr: v(n),
             xi: v(n),
+            qr: v((MAX_LANCZOS_STEPS + 1) * n),
+            qi: v((MAX_LANCZOS_STEPS + 1) * n),
+            alpha: v(MAX_LANCZOS_STEPS + 1),
+            beta: v(MAX_LANCZOS_STEPS + 1),
         }
     }
 }
@@ -128,6 +139,52 @@ impl PbhForm {
         Ok(ev.into_iter().map(|z| z / self.scale).collect())
     }
 
+    /// Whether the form holds `(Qᵀ A Q, C Q)` unscaled (no entry outside the safe band).
+    pub(crate) fn is_unscaled(&self) -> bool {
+        self.scale == 1.0
+    }
+
+    /// The triangular factor `R` (`n × n`) of the Kalman stack `[G; G Ĥ; …; G Ĥ^{n−1}]` with
+    /// `Ĥ = H / sigma` and `G = c_scale · C Q`, which has the singular values of
+    /// `c_scale · obsv(A / sigma, C)` (`obsv(A, C) Q` is that stack for `sigma = c_scale = 1`).
+    /// Each block `G Ĥ^k` costs `p n²` (Ĥ is Hessenberg) and is folded into `R` by fused Givens
+    /// rotations (`3 p n²`): `O(p n³)` in all, `O(n²)` memory, no stack. `None` when a block
+    /// leaves `[−limit, limit]` or is NaN (the caller then retries with a larger `sigma`). Only for
+    /// an unscaled form ([`Self::is_unscaled`]); `sigma` and `c_scale` powers of two.
+    pub(crate) fn kalman_triangle(&self, sigma: f64, c_scale: f64, limit: f64) -> Option<DMatrix<f64>> {
+        debug_assert!(self.is_unscaled());
+        let (n, p) = (self.n, self.p);
+        let inv = 1.0 / sigma;
+        let h: Vec<f64> =
+            if sigma == 1.0 { self.h.clone() } else { self.h.iter().map(|x| x * inv).collect() };
+        let mut block: Vec<f64> = self.g.iter().map(|x| x * c_scale).collect();
+        let mut next = vec![0.0; p * n];
+        let mut r = vec![0.0; n * n];
+        for k in 0..n {
+            if block.iter().any(|x| !(x.abs() <= limit)) {
+                return None;
+            }
+            if k + 1 < n {
+                // next = block · Ĥ, by rows of Ĥ (row i is zero left of column i − 1).
+                next.fill(0.0);
+                for row in 0..p {
+                    let (b, out) = (&block[row * n..(row + 1) * n], &mut next[row * n..(row + 1) * n]);
+                    for (i, &bi) in b.iter().enumerate() {
+                        if bi == 0.0 {
+                            continue;
+                        }
+                        let from = i.saturating_sub(1);
+                        let hrow = &h[i * n + from..(i + 1) * n];
+                        out[from..].iter_mut().zip(hrow).for_each(|(o, x)| *o += bi * x);
+                    }
+                }
+            }
+            fold_rows(&mut r, n, &mut block, p);
+            std::mem::swap(&mut block, &mut next);
+        }
+        Some(DMatrix::from_row_slice(n, n, &r))
+    }
+
     /// `σ_min([λI − A; C])` for every `λ` (any order; conjugates and repeats computed once).
     pub(crate) fn sigma_mins(&self, lambdas: &[Complex<f64>]) -> Vec<f64> {
         // One evaluation per distinct (Re λ, |Im λ|).
@@ -160,15 +217,29 @@ impl PbhForm {
         slots.into_iter().map(|k| values[k]).collect()
     }
 
-    /// `σ_min([λI − A; C])`: Givens QR of `[H − λI; C Q]`, then inverse iteration on `RᴴR`.
+    /// `σ_min([λI − A; C])`: Givens QR of `[H − λI; C Q]` (in real arithmetic for a real `λ`),
+    /// then Lanczos on `(R Rᴴ)⁻¹` from a condition-estimator start vector.
     pub(crate) fn sigma_min(&self, lambda: Complex<f64>, w: &mut PbhWork) -> f64 {
-        let (n, p) = (self.n, self.p);
+        let n = self.n;
         if n == 0 {
             return 0.0;
         }
         let l = lambda * self.scale;
         let floor = f64::EPSILON * self.norm.max(f64::MIN_POSITIVE);
-        let PbhWork { rr, ri, pr, pi, nr, ni, dr, di, xr, xi } = w;
+        let real = l.im == 0.0;
+        if real {
+            self.factor_real(l.re, floor, w);
+        } else {
+            self.factor_complex(l, floor, w);
+        }
+        lanczos(n, real, floor, w) / self.scale
+    }
+
+    /// `R` (row-major in `w.rr`, `w.ri`) of the Givens QR of `[H − λI; C Q]`, its diagonal kept
+    /// at least `floor` in magnitude.
+    fn factor_complex(&self, l: Complex<f64>, floor: f64, w: &mut PbhWork) {
+        let (n, p) = (self.n, self.p);
+        let PbhWork { rr, ri, pr, pi, nr, ni, dr, di, .. } = w;
         // The pending row: row 0 of H − λI. Rows of C Q as complex rows.
         pr.copy_from_slice(&self.h[..n]);
         pi.fill(0.0);
@@ -203,33 +274,216 @@ impl PbhForm {
             std::mem::swap(pr, nr);
             std::mem::swap(pi, ni);
         }
-        // Inverse iteration: x ← (RᴴR)⁻¹ x / ‖·‖; 1/‖R⁻ᴴ x‖ (x unit) decreases to σ_min(R).
-        for (i, (a, b)) in xr.iter_mut().zip(xi.iter_mut()).enumerate() {
-            // A fixed start with no structure a triangular factor could align with.
-            *a = 1.0 + 0.5 * (((i * 7919 + 17) % 97) as f64 / 97.0);
-            *b = 0.0;
-        }
-        normalize(xr, xi);
-        let mut estimate = f64::INFINITY;
-        for _ in 0..MAX_INVERSE_ITERATIONS {
-            solve_conj_transpose(rr, ri, n, xr, xi);
-            let ny = norm(xr, xi);
-            if !(ny.is_finite() && ny > 0.0) {
-                return floor / self.scale;
-            }
-            let sigma = 1.0 / ny;
-            solve_upper(rr, ri, n, xr, xi);
-            if !normalize(xr, xi) {
-                return sigma.min(estimate) / self.scale;
-            }
-            let done = estimate - sigma <= INVERSE_ITERATION_TOLERANCE * sigma;
-            estimate = estimate.min(sigma);
-            if done {
-                break;
-            }
-        }
-        estimate / self.scale
     }
+
+    /// [`Self::factor_complex`] for a real `λ`: real rotations, `R` in `w.rr` only (a quarter of
+    /// the work).
+    fn factor_real(&self, l: f64, floor: f64, w: &mut PbhWork) {
+        let (n, p) = (self.n, self.p);
+        let PbhWork { rr, pr, nr, dr, .. } = w;
+        pr.copy_from_slice(&self.h[..n]);
+        pr[0] -= l;
+        dr.copy_from_slice(&self.g);
+        for j in 0..n {
+            if j + 1 < n {
+                nr[j..].copy_from_slice(&self.h[(j + 1) * n + j..(j + 2) * n]);
+                nr[j + 1] -= l;
+                rotate_real(&mut pr[j..], &mut nr[j..]);
+            }
+            for k in 0..p {
+                let row = k * n;
+                rotate_real(&mut pr[j..], &mut dr[row + j..row + n]);
+            }
+            if !(pr[j].abs() >= floor) {
+                pr[j] = if pr[j] < 0.0 { -floor } else { floor };
+            }
+            rr[j * n + j..(j + 1) * n].copy_from_slice(&pr[j..]);
+            std::mem::swap(pr, nr);
+        }
+    }
+}
+
+/// `σ_min(R)` for the triangular factor in `w` (`w.ri` unused when `real`): Lanczos with full
+/// reorthogonalization on `(R Rᴴ)⁻¹ = R⁻ᴴ R⁻¹` (two triangular solves a step), started from
+/// `R⁻ᴴ e` with `e` of unit entries chosen one by one to make the solution grow (the LINPACK
+/// condition estimator), which already points along the smallest left singular vector. The
+/// largest Ritz value `θ` never exceeds `1/σ_min²`, so every estimate `1/√θ` is an upper bound that
+/// decreases to `σ_min`. A value below the rounding level `floor` (the solves overflow) is
+/// reported as `floor`.
+fn lanczos(n: usize, real: bool, floor: f64, w: &mut PbhWork) -> f64 {
+    let PbhWork { rr, ri, xr, xi, qr, qi, alpha, beta, .. } = w;
+    // Start: y = R⁻ᴴ e.
+    xr.fill(0.0);
+    xi.fill(0.0);
+    if real {
+        solve_transpose_real(rr, n, xr, true);
+    } else {
+        solve_conj_transpose(rr, ri, n, xr, xi, true);
+    }
+    let ny = norm(xr, xi);
+    if !(ny.is_finite() && ny > 0.0) {
+        return floor;
+    }
+    // ‖Rᴴ y‖ / ‖y‖ = ‖e‖ / ‖y‖ with ‖e‖ = √n.
+    let mut estimate = (n as f64).sqrt() / ny;
+    let inv = 1.0 / ny;
+    qr[..n].iter_mut().zip(xr.iter()).for_each(|(q, x)| *q = x * inv);
+    qi[..n].iter_mut().zip(xi.iter()).for_each(|(q, x)| *q = x * inv);
+    let mut theta = 0.0_f64;
+    for k in 0..MAX_LANCZOS_STEPS {
+        // x = R⁻ᴴ R⁻¹ q_k.
+        xr.copy_from_slice(&qr[k * n..(k + 1) * n]);
+        xi.copy_from_slice(&qi[k * n..(k + 1) * n]);
+        if real {
+            solve_upper_real(rr, n, xr);
+        } else {
+            solve_upper(rr, ri, n, xr, xi);
+        }
+        let nz = norm(xr, xi);
+        if !(nz.is_finite() && nz > 0.0) {
+            return floor.min(estimate);
+        }
+        // ‖R⁻¹ q‖ ≤ 1/σ_min for a unit q.
+        estimate = estimate.min(1.0 / nz);
+        if real {
+            solve_transpose_real(rr, n, xr, false);
+        } else {
+            solve_conj_transpose(rr, ri, n, xr, xi, false);
+        }
+        if !xr.iter().chain(xi.iter()).all(|v| v.is_finite()) {
+            return floor.min(estimate);
+        }
+        // Three-term recurrence, then full reorthogonalization (twice is enough).
+        let (q_r, q_i) = (&qr[k * n..(k + 1) * n], &qi[k * n..(k + 1) * n]);
+        let a = dot(q_r, q_i, xr, xi).re;
+        alpha[k] = a;
+        axpy(-a, 0.0, q_r, q_i, xr, xi);
+        if k > 0 {
+            let b = beta[k - 1];
+            axpy(-b, 0.0, &qr[(k - 1) * n..k * n], &qi[(k - 1) * n..k * n], xr, xi);
+        }
+        for _ in 0..2 {
+            for i in 0..=k {
+                let (v_r, v_i) = (&qr[i * n..(i + 1) * n], &qi[i * n..(i + 1) * n]);
+                let c = dot(v_r, v_i, xr, xi);
+                axpy(-c.re, -c.im, v_r, v_i, xr, xi);
+            }
+        }
+        let b = norm(xr, xi);
+        beta[k] = b;
+        theta = largest_tridiagonal_eigenvalue(&alpha[..=k], &beta[..k], theta);
+        if !(theta.is_finite() && theta > 0.0) {
+            return floor.min(estimate);
+        }
+        let sigma = 1.0 / theta.sqrt();
+        let done = k > 0 && estimate - sigma <= LANCZOS_TOLERANCE * sigma;
+        estimate = estimate.min(sigma);
+        // An invariant subspace (β at the rounding level of θ) holds the answer exactly.
+        if done || !(b > f64::EPSILON * theta) {
+            break;
+        }
+        let inv = 1.0 / b;
+        qr[(k + 1) * n..(k + 2) * n].iter_mut().zip(xr.iter()).for_each(|(q, x)| *q = x * inv);
+        qi[(k + 1) * n..(k + 2) * n].iter_mut().zip(xi.iter()).for_each(|(q, x)| *q = x * inv);
+    }
+    estimate
+}
+
+/// `⟨v, x⟩ = vᴴ x` of split vectors.
+fn dot(vr: &[f64], vi: &[f64], xr: &[f64], xi: &[f64]) -> Complex<f64> {
+    let (mut re, mut im) = (0.0, 0.0);
+    for k in 0..vr.len() {
+        re += vr[k] * xr[k] + vi[k] * xi[k];
+        im += vr[k] * xi[k] - vi[k] * xr[k];
+    }
+    Complex::new(re, im)
+}
+
+/// `x ← x + (cr + i ci) v` of split vectors.
+fn axpy(cr: f64, ci: f64, vr: &[f64], vi: &[f64], xr: &mut [f64], xi: &mut [f64]) {
+    for k in 0..vr.len() {
+        xr[k] += cr * vr[k] - ci * vi[k];
+        xi[k] += cr * vi[k] + ci * vr[k];
+    }
+}
+
+/// Bisection steps bound of [`largest_tridiagonal_eigenvalue`]: each halves the bracket, whose
+/// width is a few times its upper end (Gershgorin), so about 55 reach the rounding level.
+const BISECTION_STEPS: usize = 128;
+
+/// The largest eigenvalue of the symmetric tridiagonal matrix with diagonal `a` and off-diagonal
+/// `b` (`b.len() = a.len() − 1`), by Sturm-sequence bisection in the Gershgorin interval;
+/// `lower` is a known lower bound (the previous Ritz value, by interlacing).
+fn largest_tridiagonal_eigenvalue(a: &[f64], b: &[f64], lower: f64) -> f64 {
+    let m = a.len();
+    let off = |i: usize| {
+        let left = if i > 0 { b[i - 1].abs() } else { 0.0 };
+        let right = if i < b.len() { b[i].abs() } else { 0.0 };
+        left + right
+    };
+    let mut lo = (0..m).map(|i| a[i] - off(i)).fold(f64::INFINITY, f64::min).max(lower);
+    let mut hi = (0..m).map(|i| a[i] + off(i)).fold(f64::NEG_INFINITY, f64::max);
+    if !(lo.is_finite() && hi.is_finite()) {
+        return f64::NAN;
+    }
+    if lo > hi {
+        lo = hi;
+    }
+    // Eigenvalues below x: the negative pivots of the LDLᵀ factorization of T − xI.
+    let below = |x: f64| {
+        let mut count = 0;
+        let mut d = 1.0;
+        for i in 0..m {
+            let coupling = if i > 0 { b[i - 1] * b[i - 1] / d } else { 0.0 };
+            d = a[i] - x - coupling;
+            if d == 0.0 {
+                d = -f64::EPSILON * (x.abs() + f64::MIN_POSITIVE);
+            }
+            if d < 0.0 {
+                count += 1;
+            }
+        }
+        count
+    };
+    for _ in 0..BISECTION_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if !(mid > lo && mid < hi) || hi - lo <= 2.0 * f64::EPSILON * hi.abs().max(lo.abs()) {
+            break;
+        }
+        if below(mid) == m {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
+/// `[R; B] → [R'; 0]` for `R` upper triangular (row-major `n × n`) and `B` (`p × n`, destroyed):
+/// column by column, one Givens rotation of row `j` of `R` against each row of `B`.
+fn fold_rows(r: &mut [f64], n: usize, b: &mut [f64], p: usize) {
+    for j in 0..n {
+        let rrow = &mut r[j * n + j..(j + 1) * n];
+        for row in 0..p {
+            rotate_real(rrow, &mut b[row * n + j..(row + 1) * n]);
+        }
+    }
+}
+
+/// Real Givens rotation of the rows `x`, `y` that zeroes `y[0]` against `x[0]`.
+fn rotate_real(x: &mut [f64], y: &mut [f64]) {
+    let (a, b) = (x[0], y[0]);
+    if b == 0.0 {
+        return;
+    }
+    let r = a.hypot(b);
+    let (c, s) = (a / r, b / r);
+    for (u, v) in x.iter_mut().zip(y.iter_mut()) {
+        let (p, q) = (*u, *v);
+        *u = c * p + s * q;
+        *v = c * q - s * p;
+    }
+    y[0] = 0.0;
 }
 
 /// Complex Givens rotation of the rows `x`, `y` (split parts) that zeroes `y[0]` against `x[0]`:
@@ -249,14 +503,12 @@ fn rotate(xr: &mut [f64], xi: &mut [f64], yr: &mut [f64], yi: &mut [f64]) {
         let (ur, ui) = (ar / na, ai / na);
         (na / rho, (ur * br + ui * bi) / rho, (ui * br - ur * bi) / rho)
     };
-    let len = xr.len();
-    let (xi, yr, yi) = (&mut xi[..len], &mut yr[..len], &mut yi[..len]);
-    for k in 0..len {
-        let (a_r, a_i, b_r, b_i) = (xr[k], xi[k], yr[k], yi[k]);
-        xr[k] = c * a_r + sr * b_r - si * b_i;
-        xi[k] = c * a_i + sr * b_i + si * b_r;
-        yr[k] = c * b_r - sr * a_r - si * a_i;
-        yi[k] = c * b_i - sr * a_i + si * a_r;
+    for (((x_r, x_i), y_r), y_i) in xr.iter_mut().zip(xi.iter_mut()).zip(yr.iter_mut()).zip(yi.iter_mut()) {
+        let (a_r, a_i, b_r, b_i) = (*x_r, *x_i, *y_r, *y_i);
+        *x_r = c * a_r + sr * b_r - si * b_i;
+        *x_i = c * a_i + sr * b_i + si * b_r;
+        *y_r = c * b_r - sr * a_r - si * a_i;
+        *y_i = c * b_i - sr * a_i + si * a_r;
     }
     yr[0] = 0.0;
     yi[0] = 0.0;
@@ -271,20 +523,20 @@ fn norm(xr: &[f64], xi: &[f64]) -> f64 {
     max * xr.iter().chain(xi.iter()).map(|v| (v * inv) * (v * inv)).sum::<f64>().sqrt()
 }
 
-/// Scales to unit norm; false for a zero or non-finite vector.
-fn normalize(xr: &mut [f64], xi: &mut [f64]) -> bool {
-    let nx = norm(xr, xi);
-    if !(nx.is_finite() && nx > 0.0) {
-        return false;
-    }
-    let inv = 1.0 / nx;
-    xr.iter_mut().chain(xi.iter_mut()).for_each(|v| *v *= inv);
-    true
-}
-
 /// `x ← R⁻ᴴ x` for `R` upper triangular (row-major, split parts): forward substitution by rows of `R`.
-fn solve_conj_transpose(rr: &[f64], ri: &[f64], n: usize, xr: &mut [f64], xi: &mut [f64]) {
+/// With `adaptive`, solves `Rᴴ y = e` instead (`x` must be zero on entry) with each `e_j` of unit
+/// modulus in the direction of the partial sum, so that `|y_j|` grows (the LINPACK estimator).
+fn solve_conj_transpose(rr: &[f64], ri: &[f64], n: usize, xr: &mut [f64], xi: &mut [f64], adaptive: bool) {
     for j in 0..n {
+        if adaptive {
+            let m = xr[j].hypot(xi[j]);
+            if m > 0.0 {
+                xr[j] += xr[j] / m;
+                xi[j] += xi[j] / m;
+            } else {
+                xr[j] = 1.0;
+            }
+        }
         let (dr, di) = (rr[j * n + j], -ri[j * n + j]);
         let den = dr * dr + di * di;
         // y_j = x_j / conj(R_jj).
@@ -293,25 +545,69 @@ fn solve_conj_transpose(rr: &[f64], ri: &[f64], n: usize, xr: &mut [f64], xi: &m
         xi[j] = yi;
         let (rowr, rowi) = (&rr[j * n + j + 1..(j + 1) * n], &ri[j * n + j + 1..(j + 1) * n]);
         let (tr, ti) = (&mut xr[j + 1..n], &mut xi[j + 1..n]);
-        for k in 0..rowr.len() {
+        for (((a, b), u), v) in rowr.iter().zip(rowi).zip(tr.iter_mut()).zip(ti.iter_mut()) {
             // x_k −= conj(R_jk) y_j.
-            tr[k] -= rowr[k] * yr + rowi[k] * yi;
-            ti[k] -= rowr[k] * yi - rowi[k] * yr;
+            *u -= a * yr + b * yi;
+            *v -= a * yi - b * yr;
         }
     }
 }
 
-/// `x ← R⁻¹ x` for `R` upper triangular: back substitution with dot products along rows.
+/// [`solve_conj_transpose`] for a real `R` (`x ← R⁻ᵀ x`).
+fn solve_transpose_real(rr: &[f64], n: usize, x: &mut [f64], adaptive: bool) {
+    for j in 0..n {
+        if adaptive {
+            x[j] += if x[j] < 0.0 { -1.0 } else { 1.0 };
+        }
+        let y = x[j] / rr[j * n + j];
+        x[j] = y;
+        let row = &rr[j * n + j + 1..(j + 1) * n];
+        x[j + 1..n].iter_mut().zip(row).for_each(|(t, r)| *t -= r * y);
+    }
+}
+
+/// `x ← R⁻¹ x` for a real `R` upper triangular (dot products in four partial sums, which the
+/// compiler may keep in parallel).
+fn solve_upper_real(rr: &[f64], n: usize, x: &mut [f64]) {
+    for j in (0..n).rev() {
+        let row = &rr[j * n + j + 1..(j + 1) * n];
+        let z = &x[j + 1..n];
+        let mut acc = [0.0; 4];
+        let (rc, zc) = (row.chunks_exact(4), z.chunks_exact(4));
+        let (rt, zt) = (rc.remainder(), zc.remainder());
+        for (a, b) in rc.zip(zc) {
+            for t in 0..4 {
+                acc[t] += a[t] * b[t];
+            }
+        }
+        let tail: f64 = rt.iter().zip(zt).map(|(a, b)| a * b).sum();
+        let s = (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail;
+        x[j] = (x[j] - s) / rr[j * n + j];
+    }
+}
+
+/// `x ← R⁻¹ x` for `R` upper triangular: back substitution with dot products along rows (in
+/// two pairs of partial sums).
 fn solve_upper(rr: &[f64], ri: &[f64], n: usize, xr: &mut [f64], xi: &mut [f64]) {
     for j in (0..n).rev() {
         let (rowr, rowi) = (&rr[j * n + j + 1..(j + 1) * n], &ri[j * n + j + 1..(j + 1) * n]);
         let (zr, zi) = (&xr[j + 1..n], &xi[j + 1..n]);
-        let (mut sr, mut si) = (0.0, 0.0);
-        for k in 0..rowr.len() {
+        let len = rowr.len();
+        let half = len / 2 * 2;
+        let (mut sr, mut si, mut tr, mut ti) = (0.0, 0.0, 0.0, 0.0);
+        let mut k = 0;
+        while k < half {
             sr += rowr[k] * zr[k] - rowi[k] * zi[k];
             si += rowr[k] * zi[k] + rowi[k] * zr[k];
+            tr += rowr[k + 1] * zr[k + 1] - rowi[k + 1] * zi[k + 1];
+            ti += rowr[k + 1] * zi[k + 1] + rowi[k + 1] * zr[k + 1];
+            k += 2;
         }
-        let (br, bi) = (xr[j] - sr, xi[j] - si);
+        if half < len {
+            sr += rowr[half] * zr[half] - rowi[half] * zi[half];
+            si += rowr[half] * zi[half] + rowi[half] * zr[half];
+        }
+        let (br, bi) = (xr[j] - (sr + tr), xi[j] - (si + ti));
         let (dr, di) = (rr[j * n + j], ri[j * n + j]);
         let den = dr * dr + di * di;
         xr[j] = (br * dr + bi * di) / den;
