@@ -87,6 +87,10 @@ const KAPPA_PATIENCE: usize = 4;
 /// `κ_F`-best one and is returned without comparing the two by κ₂ (see `place_robust`).
 const FINAL_TIE: f64 = 2e-6;
 
+/// Below this many states of the Hessenberg subsystem the admissible bases are computed on one
+/// thread (the parallel split costs more than it saves).
+const PARALLEL_BASIS_STATES: usize = 48;
+
 mod basis;
 mod kernel;
 
@@ -139,16 +143,13 @@ pub(crate) fn place_robust(
     // Admissible subspaces, one per item (a repeated item shares the basis of its first
     // occurrence). Real poles get real bases, pairs `S = S_re + i S_im` with `Sᴴ S = I`.
     let nchunks = chunks(n);
-    // One solver per arithmetic, built on first use.
-    let (mut solver, mut csolver) = (None, None);
-    let mut bases: Vec<Basis> = Vec::with_capacity(items.len());
-    for (i, it) in items.iter().enumerate() {
-        if let Some(j) = (0..i).find(|&j| items[j] == *it) {
-            let s = bases[j].clone();
-            bases.push(s);
-            continue;
-        }
-        let b = match *it {
+    // The distinct items, their bases computed in parallel (each O(nc² r), independent of the
+    // others), each worker with one solver per arithmetic built on first use and reused.
+    let first: Vec<usize> =
+        (0..items.len()).map(|i| (0..i).find(|&j| items[j] == items[i]).unwrap_or(i)).collect();
+    let distinct: Vec<usize> = (0..items.len()).filter(|&i| first[i] == i).collect();
+    let compute = |(solver, csolver): &mut (Option<BasisSolver<f64>>, Option<BasisSolver<C64>>), i: usize| {
+        Ok(match items[i] {
             PoleItem::Real(x) => {
                 let solver = solver.get_or_insert_with(|| BasisSolver::<f64>::new(&h, &f));
                 Basis::real(&admissible_basis(solver, &h, &f, x)?, nchunks)
@@ -157,9 +158,23 @@ pub(crate) fn place_robust(
                 let solver = csolver.get_or_insert_with(|| BasisSolver::<C64>::new(&h, &f));
                 Basis::pair(&admissible_basis(solver, &h, &f, c)?, nchunks)
             }
-        };
-        bases.push(b);
+        })
+    };
+    let computed: Vec<Basis> = if nc < PARALLEL_BASIS_STATES || distinct.len() < 2 {
+        let mut solvers = (None, None);
+        distinct.iter().map(|&i| compute(&mut solvers, i)).collect::<Result<_>>()?
+    } else {
+        use rayon::prelude::*;
+        distinct
+            .par_iter()
+            .map_init(|| (None, None), |solvers, &i| compute(solvers, i))
+            .collect::<Result<_>>()?
+    };
+    let mut slot = vec![0usize; items.len()];
+    for (k, &i) in distinct.iter().enumerate() {
+        slot[i] = k;
     }
+    let bases: Vec<Basis> = (0..items.len()).map(|i| computed[slot[first[i]]].clone()).collect();
 
     // Column layout of X_r: one column per real pole, (Re x, Im x) per pair.
     let mut cols: Vec<usize> = Vec::with_capacity(n); // item of the (first) column
