@@ -13,7 +13,12 @@ Prints each curve's times and its log-log slope (least squares over the sizes me
 writes a plot of time against n (scaling.png) when matplotlib is installed.
 
 Run from the repository root:
-    python3 tools/bench_scaling.py [--sizes 50,100,200,500,1000] [--place-sizes 50,100,200]
+    python3 tools/bench_scaling.py [--sizes 50,100,200,300,500,1000] [--place-sizes 50,...,1000]
+        [--m 2] [--scipy-max 500] [--plot scaling.png]
+
+`--scipy-max` caps the sizes at which scipy's YT runs (its cost grows faster than n³: about a
+minute at 500 states here, so 1000 would dominate the run). Each Rust call and each reference
+runs once; the load average is printed before and after (the machine may be shared).
 """
 import os
 
@@ -60,8 +65,10 @@ def timed(f):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", default="50,100,200,300,500,1000")
-    ap.add_argument("--place-sizes", default="50,100,200,300")
-    ap.add_argument("--m", type=int, default=2)
+    ap.add_argument("--place-sizes", default="50,100,200,300,500,1000")
+    ap.add_argument("--m", type=int, default=2, help="inputs = outputs of the random problems")
+    ap.add_argument("--scipy-max", type=int, default=500, help="largest n for scipy's YT")
+    ap.add_argument("--plot", default="scaling.png", help="where to write the plot")
     args = ap.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
     place_sizes = [int(s) for s in args.place_sizes.split(",")]
@@ -77,6 +84,7 @@ def main():
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
         json.dump(cases, f)
         path = f.name
+    load_before = os.getloadavg()
     subprocess.run(["cargo", "build", "--release", "-q", "-p", "luenberger", "--example", "scaling_timing"],
                    cwd=ROOT, check=True)
     exe = os.path.join(ROOT, "target", "release", "examples", "scaling_timing")
@@ -99,10 +107,12 @@ def main():
             w, c, ok = timed(lambda: control.place_varga(a, b, poles))
             curves.setdefault("SB01BD (place_varga)", []).append((n, w, c, "ok" if ok is True else ok))
         # scipy's YT needs each pole at most rank(B) times: distinct real poles are fine.
+        if n > args.scipy_max:
+            continue
         w, c, ok = timed(lambda: scipy.signal.place_poles(a, b, poles, method="YT"))
         curves.setdefault("scipy place_poles (YT)", []).append((n, w, c, "ok" if ok is True else ok))
     print(f"numpy {np.__version__}, scipy {scipy.__version__}, OPENBLAS_NUM_THREADS=1, m = p = {args.m}")
-    print(f"load average: {os.getloadavg()}")
+    print(f"load average before: {load_before}, after: {os.getloadavg()}")
     for kind, rows in curves.items():
         ns = [r[0] for r in rows]
         print(f"\n{kind}: log-log slope {slope(ns, [r[1] for r in rows]):.2f} (wall), "
@@ -123,8 +133,9 @@ def main():
     ax.set_ylabel("wall time [s]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    fig.savefig("scaling.png", dpi=120, bbox_inches="tight")
-    print("\nplot written to scaling.png")
+    ax.set_title(f"random A/sqrt(n), m = p = {args.m}")
+    fig.savefig(args.plot, dpi=120, bbox_inches="tight")
+    print(f"\nplot written to {args.plot}")
 
 
 if __name__ == "__main__":

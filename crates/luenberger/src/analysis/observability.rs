@@ -588,11 +588,11 @@ pub struct ModeReport {
 /// form the Francis iteration reaches.
 ///
 /// Cost: one Hessenberg reduction `H = Qᵀ A Q` shared by all modes, then per distinct eigenvalue a
-/// Givens QR of `[H − λI; C Q]` (`O((p + 1) n²)`) and inverse iteration on its triangular factor
+/// Givens QR of `[H − λI; C Q]` (`O((p + 1) n²)`) and a Lanczos iteration on its triangular factor
 /// for the smallest singular value: `O(n³)` time and `O(n²)` memory in all (issue 16). The value is
-/// that of a dense SVD of `[λI − A; C]` to about `1e-8` relative (inverse iteration stops at a
-/// relative change of `1e-8`, see `INVERSE_ITERATION_TOLERANCE`); a value at the rounding level (`~eps·‖[A; C]‖_F`) is reported as
-/// that level.
+/// that of a dense SVD of `[λI − A; C]` to about `1e-8` relative (the iteration stops at a
+/// relative change of `1e-8`, `LANCZOS_TOLERANCE`); a value at the rounding level
+/// (`~eps·‖[A; C]‖_F`) is reported as that level.
 ///
 /// # Errors
 /// Shape/finiteness errors as [`obsv`]; [`Error::NoConvergence`] if the eigenvalue iteration hits

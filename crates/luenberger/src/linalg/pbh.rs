@@ -4,12 +4,13 @@
 //! with `Q` orthogonal. With `H = Qᵀ A Q` upper Hessenberg (one Householder reduction, `O(n³)`,
 //! shared by all eigenvalues), the stacked matrix `[H − λI; C Q]` is reduced to an upper
 //! triangular `R` by Givens rotations in `O((p + 1) n²)`: one rotation per subdiagonal entry of
-//! `H − λI` and `p` per column for the rows of `C Q`. `σ_min(R) = σ_min([λI − A; C])`, and inverse
-//! iteration on `RᴴR` (two triangular solves per step, `O(n²)`) finds it. The whole test then costs
-//! `O(n³)` time and `O(n²)` memory instead of one dense SVD (`O(n³)`) per eigenvalue.
+//! `H − λI` and `p` per column for the rows of `C Q`. `σ_min(R) = σ_min([λI − A; C])`, and a
+//! Lanczos iteration on `(R Rᴴ)⁻¹` (two triangular solves per step, `O(n²)`) from a
+//! condition-estimator start finds it. The whole test then costs `O(n³)` time and `O(n²)` memory
+//! instead of one dense SVD (`O(n³)`) per eigenvalue.
 //!
 //! Complex eigenvalues are handled in complex arithmetic (split real and imaginary arrays, so that
-//! the rotations vectorize); a conjugate pair shares one evaluation (`σ_min` at `λ̄` equals that at
+//! the rotations vectorize), real ones in real arithmetic; a conjugate pair shares one evaluation (`σ_min` at `λ̄` equals that at
 //! `λ` for real matrices), and so do repeated eigenvalues. Distinct eigenvalues are evaluated in
 //! parallel (rayon), each worker with one workspace allocated once.
 
