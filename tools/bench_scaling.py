@@ -14,11 +14,13 @@ writes a plot of time against n (scaling.png) when matplotlib is installed.
 
 Run from the repository root:
     python3 tools/bench_scaling.py [--sizes 50,100,200,300,500,1000] [--place-sizes 50,...,1000]
-        [--m 2] [--scipy-max 500] [--plot scaling.png]
+        [--m 2] [--scipy-max 200] [--plot scaling.png]
 
-`--scipy-max` caps the sizes at which scipy's YT runs (its cost grows faster than n³: about a
-minute at 500 states here, so 1000 would dominate the run). Each Rust call and each reference
-runs once; the load average is printed before and after (the machine may be shared).
+`--scipy-max` caps the sizes at which scipy's YT runs. Its cost grows faster than n³, and its
+update loop is Python code. At 300 states it had not finished after about 15 minutes here
+(load 3-9; the whole reference process had used 8.5 minutes of CPU), so the default cap is
+200. Each Rust call and each reference runs once. The load average is printed before and after
+(the machine may be shared).
 """
 import os
 
@@ -67,7 +69,7 @@ def main():
     ap.add_argument("--sizes", default="50,100,200,300,500,1000")
     ap.add_argument("--place-sizes", default="50,100,200,300,500,1000")
     ap.add_argument("--m", type=int, default=2, help="inputs = outputs of the random problems")
-    ap.add_argument("--scipy-max", type=int, default=500, help="largest n for scipy's YT")
+    ap.add_argument("--scipy-max", type=int, default=200, help="largest n for scipy's YT")
     ap.add_argument("--plot", default="scaling.png", help="where to write the plot")
     args = ap.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
