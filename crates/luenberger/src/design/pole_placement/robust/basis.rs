@@ -134,7 +134,7 @@ impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
 
     /// Cholesky QR of `M = [W; I]`: `G = MᴴM = I + WᴴW = L Lᴴ`, `Q = M L⁻ᴴ` (half the flops of
     /// Gram–Schmidt twice). Its loss of orthogonality is about `eps · κ(G)`; `None` (use
-    /// [`gram_schmidt_twice`]) unless `κ(G)` is at most 1e4 by the Cholesky diagonal, so
+    /// [`gram_schmidt_twice`]) unless `κ(G)` is at most `CHOLESKY_QR_SPREAD²` (1e4) by the Cholesky diagonal, so
     /// `QᴴQ = I` to about 1e-12. The columns span range(M) either way, so a small loss only
     /// perturbs the ascent, never the admissibility of X.
     pub(super) fn cholesky_qr(&mut self) -> Option<DMatrix<T>> {
@@ -168,7 +168,7 @@ impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
                 }
             }
         }
-        if !(dmax <= 1e2 * dmin) {
+        if !(dmax <= super::CHOLESKY_QR_SPREAD * dmin) {
             return None;
         }
         // q_j = (m_j − Σ_{k<j} q_k conj(L_jk)) / L_jj, column by column.

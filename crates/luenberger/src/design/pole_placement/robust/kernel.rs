@@ -1,7 +1,7 @@
 //! The |det X| ascent kernel: padded 4-lane storage, the column steps and the inverse upkeep
 //! (see the parent module's docs).
 
-use super::{C64, ONE, OVER_RELAXATION, ZERO};
+use super::{C64, NEGLIGIBLE_DRIFT, ONE, OVER_RELAXATION, PARALLEL_COEFFICIENTS, TINY_COEFFICIENTS, ZERO};
 use nalgebra::DMatrix;
 use wide::f64x4;
 
@@ -196,7 +196,7 @@ impl Workspace {
         let (yt, old): (&[f64], &[f64]) = (bytemuck::cast_slice(&self.yt), bytemuck::cast_slice(&self.old));
         let scale = yt.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let drift = old.iter().zip(yt).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
-        self.interval = if drift <= 1e-10 * scale { (4 * self.interval).min(16) } else { 1 };
+        self.interval = if drift <= NEGLIGIBLE_DRIFT * scale { (4 * self.interval).min(16) } else { 1 };
         self.until_refresh = self.interval - 1;
         true
     }
@@ -369,7 +369,7 @@ impl Workspace {
             nf2 += self.p[k].norm_sqr();
         }
         let nf = nf2.sqrt();
-        if !(nf > 1e-300) || !nf.is_finite() {
+        if !(nf > TINY_COEFFICIENTS) || !nf.is_finite() {
             return 0.0;
         }
         // e1 = f/|f|, g = γ1 e1 + γ2 e2.
@@ -384,7 +384,7 @@ impl Workspace {
         }
         let g2 = g2sq.sqrt();
         let h11 = -nf * g1.im;
-        let (mu, v1, v2) = if !(g2 > 1e-14 * (g1.norm() + g2)) {
+        let (mu, v1, v2) = if !(g2 > PARALLEL_COEFFICIENTS * (g1.norm() + g2)) {
             (h11, ONE, ZERO)
         } else {
             let h21 = C64::new(0.0, 0.5 * nf * g2);

@@ -86,6 +86,19 @@ const KAPPA_PATIENCE: usize = 4;
 /// Relative slack in `‖X⁻¹‖_F²` within which the final iterate counts as tied with the
 /// `κ_F`-best one and is returned without comparing the two by κ₂ (see `place_robust`).
 const FINAL_TIE: f64 = 2e-6;
+/// The updated inverse counts as drift-free, and its refresh interval grows, when a refresh
+/// moves no entry by more than this times `max |X⁻¹|`.
+const NEGLIGIBLE_DRIFT: f64 = 1e-10;
+/// A pair's column step keeps the current vector when `‖f‖` (the determinant ratio's
+/// coefficient vector) is at or below this: the step has no direction to go.
+const TINY_COEFFICIENTS: f64 = 1e-300;
+/// A pair's 2 × 2 Hermitian problem is treated as rank one when `γ₂` is at or below this times
+/// `|γ₁| + γ₂` (g parallel to f).
+const PARALLEL_COEFFICIENTS: f64 = 1e-14;
+/// The Cholesky QR of `[W; I]` is kept only when its diagonal spans at most this ratio
+/// (`max / min ≤` this, i.e. the Gram matrix's condition at most its square); otherwise the basis
+/// is orthonormalized by Gram–Schmidt twice.
+const CHOLESKY_QR_SPREAD: f64 = 1e2;
 
 /// Below this many states of the Hessenberg subsystem the admissible bases are computed on one
 /// thread (the parallel split costs more than it saves).
