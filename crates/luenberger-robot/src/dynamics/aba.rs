@@ -168,11 +168,17 @@ fn inertia_to_parent(e: &Matrix3<f64>, p: &Vector3<f64>, m: &Matrix6<f64>) -> Ma
     let px = skew(p);
     let b2 = b1 + px * c1;
     let a2 = a1 + px * b1.transpose() - b2 * px;
+    symmetric_from_blocks(&a2, &b2, &c1)
+}
+
+/// The symmetric `[[A, B], [Bᵀ, C]]` from its 3 × 3 blocks.
+#[inline]
+fn symmetric_from_blocks(a: &Matrix3<f64>, b: &Matrix3<f64>, c: &Matrix3<f64>) -> Matrix6<f64> {
     let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a2);
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b2.transpose());
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c1);
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(b);
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(c);
     out
 }
 
@@ -205,12 +211,7 @@ fn projected_revolute_to_parent(e: &Matrix3<f64>, p: &Vector3<f64>, m: &Matrix6<
     // B'' = B' + P C', A'' = A' + P B'ᵀ − B'' P = A' + P B'ᵀ + (P B''ᵀ)ᵀ.
     let b2 = b1 + skew_mul(p, &c1);
     let a2 = a1 + skew_mul(p, &b1.transpose()) + skew_mul(p, &b2.transpose()).transpose();
-    let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a2);
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b2.transpose());
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c1);
-    out
+    symmetric_from_blocks(&a2, &b2, &c1)
 }
 
 #[cfg(test)]
