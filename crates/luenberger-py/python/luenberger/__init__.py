@@ -54,6 +54,8 @@ from ._core import (
     ReducedObserverResult,
 )
 from ._normalize import count as _count
+from ._normalize import indices as _indices
+from ._normalize import nonnegative_int as _nonnegative_int
 from ._normalize import matrix, names as _names, optional_matrix, poles as _poles, real as _real
 from ._normalize import _COMPLEX128, _FLOAT64
 from ._normalize import string as _string
@@ -257,17 +259,7 @@ def second_order_model(M0, D0, K0=None, *, measured=None) -> StateSpace:
     >>> sys.A.tolist(), sys.B.ravel().tolist()
     ([[0.0, 1.0], [-4.0, -0.5]], [0.0, 0.5])
     """
-    if measured is not None:
-        if isinstance(measured, (str, bytes)):
-            raise LuenbergerError(f"measured must be a list of joint indices, got {measured!r}")
-        try:
-            items = list(measured)
-        except TypeError:
-            raise LuenbergerError(f"measured must be a list of joint indices, got {measured!r}") from None
-        bad = [i for i in items if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)) or i < 0]
-        if bad:
-            raise LuenbergerError(f"measured must hold non-negative joint indices; {bad[0]!r} is not one")
-        measured = [int(i) for i in items]
+    measured = _indices(measured, "measured")
     a, b, c = _core.second_order_model(matrix(M0, "M0"), matrix(D0, "D0"), optional_matrix(K0, "K0"), measured)
     return StateSpace(a, b, c)
 
@@ -1050,12 +1042,6 @@ class SimulationResult:
     def __repr__(self) -> str:
         return (f"SimulationResult(status={self.status!r}, steps_run={self.steps_run}, "
                 f"final_error={self.metrics['final_error']:.3e})")
-
-
-def _nonnegative_int(x, name: str) -> int:
-    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer)) or x < 0:
-        raise LuenbergerError(f"{name} must be a non-negative integer, got {x!r}")
-    return int(x)
 
 
 def simulate(sys, poles, x0, steps: int, *, form: str = "predictor", method: str = "auto", plant=None,

@@ -113,6 +113,34 @@ def count(x, name: str):
     return int(x)
 
 
+def _is_index(x) -> bool:
+    """A non-negative integer (Python or numpy), not a bool."""
+    return not isinstance(x, (bool, np.bool_)) and isinstance(x, numbers.Integral) and x >= 0
+
+
+def nonnegative_int(x, name: str) -> int:
+    """``x`` as a non-negative Python int (a step count, a delay)."""
+    if not _is_index(x):
+        raise LuenbergerError(f"{name} must be a non-negative integer, got {x!r}")
+    return int(x)
+
+
+def indices(x, name: str):
+    """A list of non-negative indices; ``None`` stays ``None``; a bare string is refused."""
+    if x is None:
+        return None
+    if isinstance(x, (str, bytes)):
+        raise LuenbergerError(f"{name} must be a list of joint indices, got {x!r}")
+    try:
+        items = list(x)
+    except TypeError:
+        raise LuenbergerError(f"{name} must be a list of joint indices, got {x!r}") from None
+    bad = [i for i in items if not _is_index(i)]
+    if bad:
+        raise LuenbergerError(f"{name} must hold non-negative joint indices; {bad[0]!r} is not one")
+    return [int(i) for i in items]
+
+
 def string(x, name: str, choices: str) -> str:
     """``x`` if it is a ``str``; otherwise the error names the choices."""
     if not isinstance(x, str):
