@@ -14,7 +14,11 @@ writes a plot of time against n (scaling.png) when matplotlib is installed.
 
 Run from the repository root:
     python3 tools/bench_scaling.py [--sizes 50,100,200,300,500,1000] [--place-sizes 50,...,1000]
-        [--m 2] [--scipy-max 200] [--plot scaling.png]
+        [--m 2] [--scipy-max 200] [--plot scaling.png] [--write-cases FILE]
+
+`--write-cases FILE` writes the seeded problems in the example's input format and stops, so that
+`target/release/examples/scaling_timing FILE` can be rerun on them alone. An empty `--sizes ""`
+skips the analyses (or `--place-sizes ""` the placements).
 
 `--scipy-max` caps the sizes at which scipy's YT runs. Its cost grows faster than n³, and its
 update loop is Python code. At 300 states it had not finished after about 15 minutes here
@@ -71,9 +75,11 @@ def main():
     ap.add_argument("--m", type=int, default=2, help="inputs = outputs of the random problems")
     ap.add_argument("--scipy-max", type=int, default=200, help="largest n for scipy's YT")
     ap.add_argument("--plot", default="scaling.png", help="where to write the plot")
+    ap.add_argument("--write-cases", metavar="FILE",
+                    help="write the problems as the example's JSON input to FILE and stop (no timing)")
     args = ap.parse_args()
-    sizes = [int(s) for s in args.sizes.split(",")]
-    place_sizes = [int(s) for s in args.place_sizes.split(",")]
+    sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
+    place_sizes = [int(s) for s in args.place_sizes.split(",") if s.strip()]
     rng = np.random.default_rng(16)
     problems = {n: problem(n, args.m, rng) for n in sorted(set(sizes) | set(place_sizes))}
     cases = []
@@ -83,6 +89,11 @@ def main():
         for kind in kinds:
             cases.append({"n": n, "kind": kind, "a": a.tolist(), "b": b.tolist(), "c": c.tolist(),
                           "poles": [[p, 0.0] for p in poles]})
+    if args.write_cases:
+        with open(args.write_cases, "w") as f:
+            json.dump(cases, f)
+        print(f"{len(cases)} cases written to {args.write_cases}")
+        return
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
         json.dump(cases, f)
         path = f.name
