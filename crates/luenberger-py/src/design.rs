@@ -19,14 +19,17 @@ use pyo3::prelude::*;
 pub(crate) type In2<'py> = Bound<'py, PyArray2<f64>>;
 type Poles<'py> = Bound<'py, PyArray1<Complex64>>;
 
-/// The matrix of an [`In2`] argument.
+/// The matrix of an [`In2`] argument: one copy, straight from numpy's memory (any strides).
 pub(crate) fn dmat(a: &In2<'_>) -> DMatrix<f64> {
-    let v = a.to_owned_array();
+    // SAFETY: the view is only read, and only here, while the GIL is held; nothing in this call
+    // writes to a numpy array (arguments that alias each other are only read too).
+    let v = unsafe { a.as_array() };
     DMatrix::from_fn(v.nrows(), v.ncols(), |i, j| v[(i, j)])
 }
 
 fn poles(p: &Poles<'_>) -> Vec<Complex<f64>> {
-    p.to_owned_array().iter().map(|z| Complex::new(z.re, z.im)).collect()
+    // SAFETY: as in `dmat`.
+    unsafe { p.as_array() }.iter().map(|z| Complex::new(z.re, z.im)).collect()
 }
 
 fn format_poles(p: &[Complex<f64>]) -> String {
@@ -123,12 +126,11 @@ pub fn place<'py>(
         // Continuous time: `luenberger::place` and the unstable-pole warning, which is all that
         // `state_feedback` adds; building (and cloning) a model around A and B would only be
         // thrown away. Both validate A and B the same way.
-        None => py.detach(|| continuous_state_feedback(&a, &b, &p, &opts)),
-        Some(_) => py
-            .detach(|| {
-                design_model(a, Some(b), None, dt).and_then(|m| luenberger::state_feedback(&m, &p, &opts))
-            })
-            .map(|d| (d.gain, d.report)),
+        None => crate::without_gil_if_long(py, a.nrows(), || continuous_state_feedback(&a, &b, &p, &opts)),
+        Some(_) => crate::without_gil_if_long(py, a.nrows(), || {
+            design_model(a, Some(b), None, dt).and_then(|m| luenberger::state_feedback(&m, &p, &opts))
+        })
+        .map(|d| (d.gain, d.report)),
     }
     .map_err(err)?;
     Ok(PlacementResult::new(py, &gain, report, dt, None))
@@ -178,11 +180,10 @@ pub fn observer_gain<'py>(
     check_forgotten_dt(&p, dt, dt_given)?;
     let opts = place_options(method, maxiter, rtol, None, dt.is_some())?;
     let (a, c) = (dmat(&a), dmat(&c));
-    let design = py
-        .detach(|| {
-            design_model(a, None, Some(c), dt).and_then(|m| luenberger::observer_gain(&m, &p, form, &opts))
-        })
-        .map_err(err)?;
+    let design = crate::without_gil_if_long(py, a.nrows(), || {
+        design_model(a, None, Some(c), dt).and_then(|m| luenberger::observer_gain(&m, &p, form, &opts))
+    })
+    .map_err(err)?;
     Ok(PlacementResult::new(py, &design.gain, design.report, dt, Some(form_name)))
 }
 

@@ -49,6 +49,20 @@ fn into_py<'py>(py: Python<'py>, m: DMatrix<f64>) -> PyResult<Out2<'py>> {
     Ok(numpy::PyArray2::from_owned_array(py, array))
 }
 
+/// States from which a design runs with the GIL released ([`without_gil_if_long`]).
+const RELEASE_GIL_FROM_STATES: usize = 16;
+
+/// Runs `f` with the GIL released when the problem has at least [`RELEASE_GIL_FROM_STATES`]
+/// states, so that other Python threads run meanwhile; a smaller design takes microseconds, less
+/// than releasing and taking back the GIL would add to it.
+pub(crate) fn without_gil_if_long<T: Send>(py: Python<'_>, states: usize, f: impl FnOnce() -> T + Send) -> T {
+    if states >= RELEASE_GIL_FROM_STATES {
+        py.detach(f)
+    } else {
+        f()
+    }
+}
+
 fn to_py<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Out2<'py> {
     numpy::ndarray::Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py)
 }
