@@ -7,6 +7,7 @@
 //! generalized coordinates are the modelled joints only, and tree joint `k` moves with
 //! `q_k = multiplier_k · q[coordinate_k] + offset_k` (multiplier 1, offset 0 for modelled joints).
 
+use crate::dynamics::aba::ArtInertia;
 use crate::error::RobotError;
 use crate::spatial::{Inertia, InertiaParams, Transform};
 use nalgebra::{Matrix3, Matrix6, Unit, Vector3, Vector6};
@@ -176,9 +177,11 @@ pub(crate) struct LocalJoint {
     pub rotation: Matrix3<f64>,
     /// Origin of the joint frame in the parent's axis frame.
     pub translation: Vector3<f64>,
-    /// The body's inertia in its axis frame, as ten parameters and as the 6 × 6 matrix.
+    /// The body's inertia in its axis frame, as ten parameters, as the 6 × 6 matrix and as the
+    /// matrix's 21 distinct entries (the articulated-body algorithm's starting point).
     pub inertia: InertiaParams<f64>,
     pub inertia6: Matrix6<f64>,
+    pub inertia_packed: ArtInertia,
 }
 
 /// A rotation `Q` whose third column is the unit vector `a` (exactly the identity for `a = e_z`).
@@ -214,6 +217,7 @@ pub(crate) fn local_joints(joints: &[TreeJoint]) -> Vec<LocalJoint> {
                 translation: qpt * j.placement.translation,
                 inertia,
                 inertia6: inertia.matrix(),
+                inertia_packed: ArtInertia::from_matrix(&inertia.matrix()),
             }
         })
         .collect()

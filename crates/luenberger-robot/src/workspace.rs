@@ -3,6 +3,7 @@
 //! Create one per model with [`Workspace::new`]; every algorithm then runs without allocating
 //! (the public wrappers that return owned vectors allocate only their result).
 
+use crate::dynamics::aba::ArtInertia;
 use crate::model::Model;
 use crate::spatial::{InertiaParams, Transform};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
@@ -42,6 +43,8 @@ pub struct Workspace {
     pub(crate) x_rot: Vec<Matrix3<f64>>,
     pub(crate) x_trans: Vec<Vector3<f64>>,
     pub(crate) art_inertia: Vec<Matrix6<f64>>,
+    /// The local-frame ABA's articulated inertias as their 21 distinct entries.
+    pub(crate) art_packed: Vec<ArtInertia>,
     pub(crate) art_bias: Vec<Vector6<f64>>,
     pub(crate) u_vec: Vec<Vector6<f64>>,
     pub(crate) d_inv: Vec<f64>,
@@ -96,6 +99,7 @@ impl Workspace {
             x_rot: vec![Matrix3::identity(); nt],
             x_trans: vec![Vector3::zeros(); nt],
             art_inertia: m6,
+            art_packed: vec![ArtInertia::default(); nt],
             art_bias: v6.clone(),
             u_vec: v6.clone(),
             d_inv: vec![0.0; nt],

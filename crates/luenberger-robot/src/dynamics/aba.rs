@@ -61,7 +61,10 @@ pub fn aba(
 /// ABA on the tree from `ws.qt/vt/taut` (no mimic followers), in each body's axis frame
 /// (Featherstone 2008, Table 7.1; see [`crate::model::LocalJoint`]): writes the accelerations
 /// into `ws.at`. It needs no kinematics pass and never allocates: per joint one `sin_cos`, the
-/// body inertias are the model's constants, and `U = I_A S` is a column of `I_A`.
+/// body inertias are the model's constants, and `U = I_A S` is a column of `I_A`. The
+/// articulated inertias are kept as their 21 distinct entries ([`ArtInertia`]); a revolute
+/// joint's projection and frame change to the parent are one fused step
+/// ([`revolute_to_parent`]) that adds straight into the parent's entries.
 pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
     let nt = model.local.len();
     // Pass 1, root to leaves: joint transforms, velocities, velocity-product accelerations `c`,
@@ -91,7 +94,7 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
         } else {
             Vector6::new(0.0, 0.0, 0.0, v[1] * qd, -v[0] * qd, 0.0)
         };
-        ws.art_inertia[k] = j.inertia6;
+        ws.art_packed[k] = j.inertia_packed;
         ws.art_bias[k] = cross_force(&v, &j.inertia.mul(&v));
         ws.vel[k] = v;
         ws.x_rot[k] = rot;
@@ -101,9 +104,10 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
     for k in (0..nt).rev() {
         let j = &model.local[k];
         let i = j.axis_index;
-        let u: Vector6<f64> = ws.art_inertia[k].column(i).into_owned();
+        let art = ws.art_packed[k];
+        let u = art.column(i);
         let d = u[i];
-        if d.is_nan() || d <= 0.0 || !d.is_finite() {
+        if !(d > 0.0 && d.is_finite()) {
             return Err(RobotError::SingularInertia { joint: model.joints[k].name.clone(), pivot: d });
         }
         let dinv = 1.0 / d;
@@ -112,16 +116,20 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
         ws.d_inv[k] = dinv;
         ws.u_scalar[k] = us;
         if let Some(p) = j.parent {
-            let ia = ws.art_inertia[k] - u * (u.transpose() * dinv);
-            let pa = ws.art_bias[k] + ia * ws.c_bias[k] + u * (us * dinv);
             let (rot, trans) = (ws.x_rot[k], ws.x_trans[k]);
+            let c = ws.c_bias[k];
             // `ia S = 0`: its row and column `i` vanish, which the revolute case exploits.
-            let moved = if i == 2 {
-                projected_revolute_to_parent(&rot, &trans, &ia)
+            let pa = if i == 2 {
+                let ia = Projected::new(&art, &u, dinv);
+                let (parent, _) = index_pair(&mut ws.art_packed, p, k);
+                revolute_to_parent(&rot, &trans, &ia, parent);
+                ws.art_bias[k] + ia.mul_c(&c) + u * (us * dinv)
             } else {
-                inertia_to_parent(&rot, &trans, &ia)
+                let ia = art.matrix() - u * (u.transpose() * dinv);
+                let moved = inertia_to_parent(&rot, &trans, &ia);
+                ws.art_packed[p].add_matrix(&moved);
+                ws.art_bias[k] + ia * c + u * (us * dinv)
             };
-            ws.art_inertia[p] += moved;
             ws.art_bias[p] += force_to_parent(&rot, &trans, &pa);
         }
     }
@@ -139,6 +147,202 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
         ws.acc[k] = a;
     }
     Ok(())
+}
+
+/// `(&mut v[p], &v[k])` for `p < k` (a parent comes before its children).
+#[inline]
+fn index_pair<T>(v: &mut [T], p: usize, k: usize) -> (&mut T, &T) {
+    let (head, tail) = v.split_at_mut(k);
+    (&mut head[p], &tail[0])
+}
+
+/// Index of the entry `(r, s)` of a symmetric 3 × 3 matrix stored as its upper triangle, row by
+/// row: `[00, 01, 02, 11, 12, 22]`.
+const fn sym(r: usize, s: usize) -> usize {
+    let (r, s) = if r <= s { (r, s) } else { (s, r) };
+    match (r, s) {
+        (0, 0) => 0,
+        (0, 1) => 1,
+        (0, 2) => 2,
+        (1, 1) => 3,
+        (1, 2) => 4,
+        _ => 5,
+    }
+}
+
+/// A symmetric 6 × 6 spatial inertia `[[A, B], [Bᵀ, C]]` (rigid or articulated) as its 21
+/// distinct entries: the upper triangles of `A` and `C` (see [`sym`]) and `B` by rows.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct ArtInertia {
+    a: [f64; 6],
+    b: [[f64; 3]; 3],
+    c: [f64; 6],
+}
+
+impl ArtInertia {
+    /// The symmetric part of a 6 × 6 matrix (its upper triangle).
+    pub(crate) fn from_matrix(m: &Matrix6<f64>) -> Self {
+        let mut out = ArtInertia::default();
+        for r in 0..3 {
+            for s in r..3 {
+                out.a[sym(r, s)] = m[(r, s)];
+                out.c[sym(r, s)] = m[(r + 3, s + 3)];
+            }
+            for s in 0..3 {
+                out.b[r][s] = m[(r, s + 3)];
+            }
+        }
+        out
+    }
+
+    /// The full 6 × 6 matrix.
+    pub(crate) fn matrix(&self) -> Matrix6<f64> {
+        Matrix6::from_fn(|r, s| match (r < 3, s < 3) {
+            (true, true) => self.a[sym(r, s)],
+            (true, false) => self.b[r][s - 3],
+            (false, true) => self.b[s][r - 3],
+            (false, false) => self.c[sym(r - 3, s - 3)],
+        })
+    }
+
+    /// Column `i` of the matrix.
+    #[inline]
+    fn column(&self, i: usize) -> Vector6<f64> {
+        if i < 3 {
+            let (a, b) = (&self.a, &self.b);
+            Vector6::new(a[sym(0, i)], a[sym(1, i)], a[sym(2, i)], b[i][0], b[i][1], b[i][2])
+        } else {
+            let (c, b, s) = (&self.c, &self.b, i - 3);
+            Vector6::new(b[0][s], b[1][s], b[2][s], c[sym(0, s)], c[sym(1, s)], c[sym(2, s)])
+        }
+    }
+
+    /// Adds a symmetric 6 × 6 matrix (its upper triangle).
+    fn add_matrix(&mut self, m: &Matrix6<f64>) {
+        let o = ArtInertia::from_matrix(m);
+        for (x, y) in self.a.iter_mut().zip(o.a).chain(self.c.iter_mut().zip(o.c)) {
+            *x += y;
+        }
+        for (x, y) in self.b.iter_mut().flatten().zip(o.b.iter().flatten()) {
+            *x += y;
+        }
+    }
+}
+
+/// A revolute joint's projected articulated inertia `I − U Uᵀ / D` (`U` column 2 of `I`, `D = U₂`),
+/// whose row and column 2 vanish: the 2 × 2 angular block `[a00 a01; a01 a11]`, the coupling
+/// block's rows 0 and 1, and the full linear block `C` (upper triangle).
+#[derive(Debug, Clone, Copy)]
+struct Projected {
+    a00: f64,
+    a01: f64,
+    a11: f64,
+    b0: Vector3<f64>,
+    b1: Vector3<f64>,
+    c: [f64; 6],
+}
+
+impl Projected {
+    #[inline]
+    fn new(i: &ArtInertia, u: &Vector6<f64>, dinv: f64) -> Self {
+        let w = u * dinv;
+        let (a, b, c) = (&i.a, &i.b, &i.c);
+        let ul = Vector3::new(u[3], u[4], u[5]);
+        let wl = Vector3::new(w[3], w[4], w[5]);
+        let row = |r: usize| Vector3::new(b[r][0], b[r][1], b[r][2]) - ul * w[r];
+        Projected {
+            a00: a[0] - u[0] * w[0],
+            a01: a[1] - u[0] * w[1],
+            a11: a[3] - u[1] * w[1],
+            b0: row(0),
+            b1: row(1),
+            c: [
+                c[0] - ul[0] * wl[0],
+                c[1] - ul[0] * wl[1],
+                c[2] - ul[0] * wl[2],
+                c[3] - ul[1] * wl[1],
+                c[4] - ul[1] * wl[2],
+                c[5] - ul[2] * wl[2],
+            ],
+        }
+    }
+
+    /// The product with a vector whose entries 2 and 5 are zero (the revolute joint's `c`).
+    #[inline]
+    fn mul_c(&self, x: &Vector6<f64>) -> Vector6<f64> {
+        let c = &self.c;
+        let (b0, b1) = (&self.b0, &self.b1);
+        Vector6::new(
+            self.a00 * x[0] + self.a01 * x[1] + b0[0] * x[3] + b0[1] * x[4],
+            self.a01 * x[0] + self.a11 * x[1] + b1[0] * x[3] + b1[1] * x[4],
+            0.0,
+            b0[0] * x[0] + b1[0] * x[1] + c[0] * x[3] + c[1] * x[4],
+            b0[1] * x[0] + b1[1] * x[1] + c[1] * x[3] + c[3] * x[4],
+            b0[2] * x[0] + b1[2] * x[1] + c[2] * x[3] + c[4] * x[4],
+        )
+    }
+
+    /// The full 6 × 6 matrix (for the tests).
+    #[cfg(test)]
+    fn matrix(&self) -> Matrix6<f64> {
+        ArtInertia {
+            a: [self.a00, self.a01, 0.0, self.a11, 0.0, 0.0],
+            b: [self.b0.into(), self.b1.into(), [0.0; 3]],
+            c: self.c,
+        }
+        .matrix()
+    }
+}
+
+/// Adds [`inertia_to_parent`] of a revolute joint's projected inertia to the parent's
+/// articulated inertia `out`, computing only the 21 distinct entries. With `E = [e0 e1 e2]` the
+/// joint rotation, `P = [p]×`, and the projected blocks `A` (2 × 2), `B` (rows 0 and 1) and `C`:
+/// `A' = [e0 e1] A [e0 e1]ᵀ`, `B' = [e0 e1] B Eᵀ`, `C' = E C Eᵀ`, then `B'' = B' + P C'` and
+/// `A'' = A' + P B'ᵀ + (P B''ᵀ)ᵀ`.
+#[inline]
+fn revolute_to_parent(e: &Matrix3<f64>, p: &Vector3<f64>, m: &Projected, out: &mut ArtInertia) {
+    let (e0, e1) = (e.column(0).into_owned(), e.column(1).into_owned());
+    let cross = |x: &Vector3<f64>| p.cross(x);
+    // A' (upper triangle).
+    let t0 = e0 * m.a00 + e1 * m.a01;
+    let t1 = e0 * m.a01 + e1 * m.a11;
+    let a1 = |r: usize, s: usize| t0[r] * e0[s] + t1[r] * e1[s];
+    // B' = W Eᵀ with W = e0 b0ᵀ + e1 b1ᵀ: row r of B' is E (row r of W)ᵀ.
+    let w = e0 * m.b0.transpose() + e1 * m.b1.transpose();
+    let b1 = w * e.transpose();
+    // C' = T Eᵀ with T = E C (upper triangle of C').
+    let c = &m.c;
+    let cfull = Matrix3::new(c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5]);
+    let t = e * cfull;
+    let c1 = |r: usize, s: usize| t.row(r).dot(&e.row(s));
+    let c1 = [c1(0, 0), c1(0, 1), c1(0, 2), c1(1, 1), c1(1, 2), c1(2, 2)];
+    let c1full = Matrix3::new(c1[0], c1[1], c1[2], c1[1], c1[3], c1[4], c1[2], c1[4], c1[5]);
+    // B'' = B' + P C': column s of P C' is p × (column s of C').
+    let pc = Matrix3::from_columns(&[
+        cross(&c1full.column(0).into_owned()),
+        cross(&c1full.column(1).into_owned()),
+        cross(&c1full.column(2).into_owned()),
+    ]);
+    let b2 = b1 + pc;
+    // A''_rs = A'_rs + (p × B'[s, :])_r + (p × B''[r, :])_s.
+    let s0 = [cross(&b1.row(0).transpose()), cross(&b1.row(1).transpose()), cross(&b1.row(2).transpose())];
+    let r0 = [cross(&b2.row(0).transpose()), cross(&b2.row(1).transpose()), cross(&b2.row(2).transpose())];
+    let a2 = |r: usize, s: usize| a1(r, s) + s0[s][r] + r0[r][s];
+    let oa = &mut out.a;
+    oa[0] += a2(0, 0);
+    oa[1] += a2(0, 1);
+    oa[2] += a2(0, 2);
+    oa[3] += a2(1, 1);
+    oa[4] += a2(1, 2);
+    oa[5] += a2(2, 2);
+    for r in 0..3 {
+        for s in 0..3 {
+            out.b[r][s] += b2[(r, s)];
+        }
+    }
+    for (o, x) in out.c.iter_mut().zip(c1) {
+        *o += x;
+    }
 }
 
 /// A motion vector of the parent's frame in the child's, for the child frame at rotation `e` and
@@ -182,38 +386,6 @@ fn symmetric_from_blocks(a: &Matrix3<f64>, b: &Matrix3<f64>, c: &Matrix3<f64>) -
     out
 }
 
-/// `[p]× M`: the columns of `M` crossed with `p` from the left.
-#[inline]
-fn skew_mul(p: &Vector3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
-    Matrix3::from_columns(&[
-        p.cross(&m.column(0).into_owned()),
-        p.cross(&m.column(1).into_owned()),
-        p.cross(&m.column(2).into_owned()),
-    ])
-}
-
-/// [`inertia_to_parent`] for an articulated inertia of a revolute joint after its projection,
-/// `I − U Uᵀ / D`, whose row and column 2 (the angular `z` of the axis frame) are zero: the
-/// angular block is then `2 × 2` and the coupling block has two rows, so the rotation needs only
-/// the first two columns of `e` on those sides, and the `[p]×` products are cross products. The
-/// result is symmetric by construction. About half the multiplications of the general form.
-#[inline]
-fn projected_revolute_to_parent(e: &Matrix3<f64>, p: &Vector3<f64>, m: &Matrix6<f64>) -> Matrix6<f64> {
-    let (e0, e1) = (e.column(0).into_owned(), e.column(1).into_owned());
-    // A' = E A E', E = [e0 e1], A the 2 x 2 angular block.
-    let t0 = e0 * m[(0, 0)] + e1 * m[(1, 0)];
-    let t1 = e0 * m[(0, 1)] + e1 * m[(1, 1)];
-    let a1 = t0 * e0.transpose() + t1 * e1.transpose();
-    // B' = E B eᵀ with B the 2 x 3 coupling rows.
-    let t2 = e0 * m.fixed_view::<1, 3>(0, 3) + e1 * m.fixed_view::<1, 3>(1, 3);
-    let b1 = t2 * e.transpose();
-    let c1 = e * m.fixed_view::<3, 3>(3, 3) * e.transpose();
-    // B'' = B' + P C', A'' = A' + P B'ᵀ − B'' P = A' + P B'ᵀ + (P B''ᵀ)ᵀ.
-    let b2 = b1 + skew_mul(p, &c1);
-    let a2 = a1 + skew_mul(p, &b1.transpose()) + skew_mul(p, &b2.transpose()).transpose();
-    symmetric_from_blocks(&a2, &b2, &c1)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -246,15 +418,26 @@ mod tests {
         let art = g * g.transpose() + Matrix6::identity();
         let lhs = inertia_to_parent(&e, &p, &art) * x.act_motion(&m);
         assert_relative_eq!(lhs, x.act_force(&(art * m)), epsilon = 1e-13);
-        // The revolute shortcut on a projected articulated inertia (zero row and column 2).
+        // The revolute shortcut: projection `I − U Uᵀ / D` (zero row and column 2) and frame
+        // change in packed entries, added to a parent's inertia, against the general form.
+        let packed = ArtInertia::from_matrix(&art);
+        assert_eq!(packed.matrix(), art);
         let u: Vector6<f64> = art.column(2).into_owned();
+        assert_eq!(packed.column(2), u);
+        assert_eq!(packed.column(4), art.column(4).into_owned());
         let projected = art - u * u.transpose() / u[2];
         assert!(projected.row(2).amax() < 1e-15 && projected.column(2).amax() < 1e-15);
-        assert_relative_eq!(
-            projected_revolute_to_parent(&e, &p, &projected),
-            inertia_to_parent(&e, &p, &projected),
-            epsilon = 1e-13
-        );
+        let fused = Projected::new(&packed, &u, 1.0 / u[2]);
+        assert_relative_eq!(fused.matrix(), projected, epsilon = 1e-15);
+        let c = Vector6::new(0.3, -0.8, 0.0, 1.1, 0.6, 0.0);
+        assert_relative_eq!(fused.mul_c(&c), projected * c, epsilon = 1e-14);
+        let parent = g.transpose() * g;
+        let mut out = ArtInertia::from_matrix(&parent);
+        revolute_to_parent(&e, &p, &fused, &mut out);
+        assert_relative_eq!(out.matrix(), parent + inertia_to_parent(&e, &p, &projected), epsilon = 1e-13);
+        let mut general = ArtInertia::from_matrix(&parent);
+        general.add_matrix(&inertia_to_parent(&e, &p, &projected));
+        assert_relative_eq!(out.matrix(), general.matrix(), epsilon = 1e-13);
     }
 
     /// Tilted and negative axes, a prismatic joint and rotated joint and inertia frames: the
