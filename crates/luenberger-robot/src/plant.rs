@@ -46,6 +46,9 @@ pub struct RobotPlant {
     measured: Vec<usize>,
     damping: Vec<f64>,
     friction: Vec<f64>,
+    /// No mimic followers and tree joint `k` is coordinate `k` (multiplier 1, offset 0): the
+    /// ABA's tree-joint vectors are the state's slices.
+    direct: bool,
     x: Vec<f64>,
     k: [Vec<f64>; 4],
     stage: Vec<f64>,
@@ -103,7 +106,15 @@ impl RobotPlant {
         let damping: Vec<f64> = damping.iter().map(|d| d * mismatch.damping).collect();
         let friction: Vec<f64> = friction.iter().map(|f| f * mismatch.damping).collect();
         let ws = Workspace::new(&model);
+        let direct = !model.has_followers
+            && model.joints.len() == n
+            && model
+                .joints
+                .iter()
+                .enumerate()
+                .all(|(k, j)| j.coordinate == k && j.multiplier == 1.0 && j.offset == 0.0);
         Ok(RobotPlant {
+            direct,
             model,
             ws,
             ts,
@@ -123,22 +134,33 @@ impl RobotPlant {
         &self.model
     }
 
-    /// `ẋ = f(x, τ)` into `out`.
+    /// `ẋ = f(x, τ)` into `self.k[which]`.
     fn derivative(&mut self, x: &[f64], tau: &[f64], which: usize) -> Result<()> {
         let n = self.model.dof();
         let (q, v) = x.split_at(n);
-        for i in 0..n {
-            let fr = if v[i] > 0.0 {
-                self.friction[i]
-            } else if v[i] < 0.0 {
-                -self.friction[i]
+        for (((t, &u), &vi), (&d, &f)) in
+            self.tau.iter_mut().zip(tau).zip(v).zip(self.damping.iter().zip(&self.friction))
+        {
+            let fr = if vi > 0.0 {
+                f
+            } else if vi < 0.0 {
+                -f
             } else {
                 0.0
             };
-            self.tau[i] = tau[i] - self.damping[i] * v[i] - fr;
+            *t = u - d * vi - fr;
         }
         let out = &mut self.k[which];
-        out[..n].copy_from_slice(v);
+        let (dq, dv) = out.split_at_mut(n);
+        dq.copy_from_slice(v);
+        if self.direct {
+            self.ws.qt.copy_from_slice(q);
+            self.ws.vt.copy_from_slice(v);
+            self.ws.taut.copy_from_slice(&self.tau);
+            aba_in_place(&self.model, &mut self.ws).map_err(|e| Error::Plant(e.to_string()))?;
+            dv.copy_from_slice(&self.ws.at);
+            return Ok(());
+        }
         if self.model.has_followers {
             let qdd = aba(
                 &self.model,
@@ -148,7 +170,7 @@ impl RobotPlant {
                 &DVector::from_column_slice(&self.tau),
             )
             .map_err(|e| Error::Plant(e.to_string()))?;
-            out[n..].copy_from_slice(qdd.as_slice());
+            dv.copy_from_slice(qdd.as_slice());
             return Ok(());
         }
         for (k, j) in self.model.joints.iter().enumerate() {
@@ -158,7 +180,7 @@ impl RobotPlant {
         }
         aba_in_place(&self.model, &mut self.ws).map_err(|e| Error::Plant(e.to_string()))?;
         for (k, j) in self.model.joints.iter().enumerate() {
-            out[n + j.coordinate] = self.ws.at[k];
+            dv[j.coordinate] = self.ws.at[k];
         }
         Ok(())
     }
@@ -223,28 +245,28 @@ impl Plant for RobotPlant {
     }
     fn advance(&mut self, u: &[f64]) -> Result<()> {
         let h = self.ts / self.substeps as f64;
-        let nx = self.x.len();
+        // `stage = x + c · k` over equal-length slices.
+        fn stage_of(stage: &mut [f64], x: &[f64], c: f64, k: &[f64]) {
+            for ((s, &xi), &ki) in stage.iter_mut().zip(x).zip(k) {
+                *s = xi + c * ki;
+            }
+        }
         for _ in 0..self.substeps {
             let x = std::mem::take(&mut self.x);
-            self.derivative(&x, u, 0)?;
             let mut stage = std::mem::take(&mut self.stage);
-            for i in 0..nx {
-                stage[i] = x[i] + 0.5 * h * self.k[0][i];
-            }
+            self.derivative(&x, u, 0)?;
+            stage_of(&mut stage, &x, 0.5 * h, &self.k[0]);
             self.derivative(&stage, u, 1)?;
-            for i in 0..nx {
-                stage[i] = x[i] + 0.5 * h * self.k[1][i];
-            }
+            stage_of(&mut stage, &x, 0.5 * h, &self.k[1]);
             self.derivative(&stage, u, 2)?;
-            for i in 0..nx {
-                stage[i] = x[i] + h * self.k[2][i];
-            }
+            stage_of(&mut stage, &x, h, &self.k[2]);
             self.derivative(&stage, u, 3)?;
             self.stage = stage;
             self.x = x;
-            for i in 0..nx {
-                self.x[i] +=
-                    h / 6.0 * (self.k[0][i] + 2.0 * self.k[1][i] + 2.0 * self.k[2][i] + self.k[3][i]);
+            let [k0, k1, k2, k3] = &self.k;
+            for ((xi, (&a, &b)), (&c, &d)) in self.x.iter_mut().zip(k0.iter().zip(k1)).zip(k2.iter().zip(k3))
+            {
+                *xi += h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
             }
             if self.x.iter().any(|v| !v.is_finite()) {
                 // Left to the caller's divergence check, which reports the step and the norm.

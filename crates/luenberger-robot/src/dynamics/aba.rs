@@ -94,7 +94,11 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
         } else {
             Vector6::new(0.0, 0.0, 0.0, v[1] * qd, -v[0] * qd, 0.0)
         };
-        ws.art_packed[k] = j.inertia_packed;
+        // Field by field: each copy is short enough to be inlined (the whole is a `memcpy` call).
+        let (art, body) = (&mut ws.art_packed[k], &j.inertia_packed);
+        art.a = body.a;
+        art.b = body.b;
+        art.c = body.c;
         ws.art_bias[k] = cross_force(&v, &j.inertia.mul(&v));
         ws.vel[k] = v;
         ws.x_rot[k] = rot;
@@ -104,7 +108,8 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
     for k in (0..nt).rev() {
         let j = &model.local[k];
         let i = j.axis_index;
-        let art = ws.art_packed[k];
+        let (ancestors, rest) = ws.art_packed.split_at_mut(k);
+        let art = &rest[0];
         let u = art.column(i);
         let d = u[i];
         if !(d > 0.0 && d.is_finite()) {
@@ -119,15 +124,15 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
             let (rot, trans) = (ws.x_rot[k], ws.x_trans[k]);
             let c = ws.c_bias[k];
             // `ia S = 0`: its row and column `i` vanish, which the revolute case exploits.
+            // A parent comes before its children.
+            let parent = &mut ancestors[p];
             let pa = if i == 2 {
-                let ia = Projected::new(&art, &u, dinv);
-                let (parent, _) = index_pair(&mut ws.art_packed, p, k);
+                let ia = Projected::new(art, &u, dinv);
                 revolute_to_parent(&rot, &trans, &ia, parent);
                 ws.art_bias[k] + ia.mul_c(&c) + u * (us * dinv)
             } else {
                 let ia = art.matrix() - u * (u.transpose() * dinv);
-                let moved = inertia_to_parent(&rot, &trans, &ia);
-                ws.art_packed[p].add_matrix(&moved);
+                parent.add_matrix(&inertia_to_parent(&rot, &trans, &ia));
                 ws.art_bias[k] + ia * c + u * (us * dinv)
             };
             ws.art_bias[p] += force_to_parent(&rot, &trans, &pa);
@@ -147,13 +152,6 @@ pub(crate) fn aba_in_place(model: &Model, ws: &mut Workspace) -> Result<()> {
         ws.acc[k] = a;
     }
     Ok(())
-}
-
-/// `(&mut v[p], &v[k])` for `p < k` (a parent comes before its children).
-#[inline]
-fn index_pair<T>(v: &mut [T], p: usize, k: usize) -> (&mut T, &T) {
-    let (head, tail) = v.split_at_mut(k);
-    (&mut head[p], &tail[0])
 }
 
 /// Index of the entry `(r, s)` of a symmetric 3 × 3 matrix stored as its upper triangle, row by
