@@ -17,10 +17,20 @@ controller) the script
      fixed-size `luenberger_runtime::Observer` / `ObserverController` (what the generated Rust
      target builds) and the run-time-sized `DynObserver` / `DynObserverController`.
 
+The fixed-size Rust step is timed twice. "rust" is the plain loop: the step inlines into it and
+the estimate stays in registers from one period to the next, which no caller of the C API can
+have (its state is a caller-owned struct in memory, and the step is a call into another
+translation unit). "rust-mem" passes the observer through `black_box(&mut ...)` every period, so
+its state goes through memory around each step (the step itself still inlines), as it does when
+the step runs once per sample from a control task (the example `time_step_mem`, a separate
+program: a second call of the controller's step in one program changes how the compiler inlines
+the first). Both ratios are printed: to "rust" (the Rust step's best case) and to "rust-mem"
+(like with like for the C caller).
+
 The loop, identical in the three languages: STEPS periods cycling over the finite rows of the
 generated self-test's input sequence; each period one `update(y, u)` (or the controller's
 `step(y)`) and the first entry of the raw estimate (or of the command) added to a checksum. The
-best of REPEAT runs is kept; ns/step and the ratio to the fixed-size Rust runtime are printed, and
+best of REPEAT runs is kept; ns/step and the ratios to the two fixed-size Rust timings are printed, and
 the checksums, which must agree (same arithmetic), are compared.
 
 Runs are short and many (default 20 000 periods, best of 50) so that the best run is one the
@@ -219,9 +229,10 @@ def main():
     if not pathlib.Path("/usr/include/eigen3/Eigen/Dense").exists():
         sys.exit("Eigen not found at /usr/include/eigen3 (Debian: libeigen3-dev)")
     run(["cargo", "build", "--release", "-q", "-p", "luenberger-cli", "-p", "luenberger-codegen",
-         "--bin", "luenberger", "--example", "time_step"], cwd=ROOT)
+         "--bin", "luenberger", "--example", "time_step", "--example", "time_step_mem"], cwd=ROOT)
     target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release"
     cli, timer = target / "luenberger", target / "examples" / "time_step"
+    timer_mem = target / "examples" / "time_step_mem"
     results = []
     with tempfile.TemporaryDirectory(prefix="luenberger-bench-codegen-") as tmp:
         tmp = pathlib.Path(tmp)
@@ -250,6 +261,10 @@ def main():
                 rust = json.loads(run([str(timer), str(spec_path), "--steps", str(args.steps),
                                        "--repeat", str(args.repeat)]))
                 keep("rust_fixed_ns", rust[f"fixed_{kind}_ns"])
+                mem = json.loads(run([str(timer_mem), str(spec_path), "--steps", str(args.steps),
+                                      "--repeat", str(args.repeat)]))
+                keep("rust_mem_ns", mem[f"fixed_{kind}_ns_mem"])
+                sums["rust_mem"] = mem[f"fixed_{kind}_checksum_mem"]
                 keep("rust_dyn_ns", rust[f"dyn_{kind}_ns"])
                 sums["rust"], sums["rust_dyn"] = rust[f"fixed_{kind}_checksum"], rust[f"dyn_{kind}_checksum"]
                 for tag, _ in PROFILES:
@@ -260,6 +275,7 @@ def main():
             for tag, _ in PROFILES:
                 for lang in ("c", "cpp"):
                     row[f"{lang}_{tag}_over_rust"] = row[f"{lang}_{tag}_ns"] / row["rust_fixed_ns"]
+                    row[f"{lang}_{tag}_over_rust_mem"] = row[f"{lang}_{tag}_ns"] / row["rust_mem_ns"]
             ref = sums["rust"]
             row["checksums_agree"] = all(abs(v - ref) <= CHECKSUM_RTOL * max(abs(ref), 1.0) for v in sums.values())
             row["checksums"] = sums
@@ -268,15 +284,17 @@ def main():
           f"{args.steps} steps, best of {args.repeat}, {args.rounds} interleaved rounds")
     print(f"C:   {version(args.cc)}; {args.cc} {' '.join(C_FLAGS)} + O2: -O2, O3: -O3 -DNDEBUG")
     print(f"C++: {version(args.cxx)}; {args.cxx} {' '.join(CXX_FLAGS)} + the same (Eigen fixed-size)")
-    print("Rust: luenberger-runtime, cargo --release (fixed-size Observer / ObserverController; Dyn* for reference)")
+    print("Rust: luenberger-runtime, cargo --release (fixed-size Observer / ObserverController, in the loop and with"
+          " the state through memory each period; Dyn* for reference)")
+    print("ratios: to rust / to rust-mem")
     cols = [f"{lang}-{tag}" for tag, _ in PROFILES for lang in ("C", "C++")]
-    print(f"{'design':30} {'step':16} {'rust':>7} {'dyn':>7} " + " ".join(f"{c:>13}" for c in cols) + "  sums")
-    print(f"{'':30} {'':16} {'ns':>7} {'ns':>7} " + " ".join(f"{'ns (ratio)':>13}" for _ in cols))
+    print(f"{'design':30} {'step':16} {'rust':>7} {'mem':>7} {'dyn':>7} " + " ".join(f"{c:>18}" for c in cols) + "  sums")
+    print(f"{'':30} {'':16} {'ns':>7} {'ns':>7} {'ns':>7} " + " ".join(f"{'ns (ratios)':>18}" for _ in cols))
     for r in results:
-        cells = [f"{r[f'{lang}_{tag}_ns']:6.1f} ({r[f'{lang}_{tag}_over_rust']:4.2f})"
+        cells = [f"{r[f'{lang}_{tag}_ns']:6.1f} ({r[f'{lang}_{tag}_over_rust']:4.2f}/{r[f'{lang}_{tag}_over_rust_mem']:4.2f})"
                  for tag, _ in PROFILES for lang in ("c", "cpp")]
-        print(f"{r['design']:30} {r['step']:16} {r['rust_fixed_ns']:7.1f} {r['rust_dyn_ns']:7.1f} "
-              + " ".join(f"{c:>13}" for c in cells)
+        print(f"{r['design']:30} {r['step']:16} {r['rust_fixed_ns']:7.1f} {r['rust_mem_ns']:7.1f} {r['rust_dyn_ns']:7.1f} "
+              + " ".join(f"{c:>18}" for c in cells)
               + f"  {'agree' if r['checksums_agree'] else 'DIFFER'}")
     print(json.dumps(results))
     if not all(r["checksums_agree"] for r in results):

@@ -8,6 +8,15 @@
 //! (the ones the generated Rust target builds) run at the sizes of the benchmarked designs, the
 //! run-time-sized `DynObserver` / `DynObserverController` at any size.
 //!
+//! The example `time_step_mem` is this program built with `STATE_THROUGH_MEMORY`: its loop hands
+//! the fixed-size observer (or controller) through `black_box(&mut ...)` every period, so the
+//! state is stored before each step and read again after it, as it is when the step runs once
+//! per sample from a control task and as the generated C's caller-owned struct always is (the
+//! step itself still inlines). Here the step inlines into the loop and the compiler keeps the
+//! estimate in registers from one period to the next. The two are separate programs because a
+//! second call of `ObserverController::step` in one program changes the compiler's inlining of
+//! the first. It prints the `fixed_*` keys with `_mem` added and no `dyn_*` keys.
+//!
 //! Run: `cargo run --release -p luenberger-codegen --example time_step -- SPEC.json [--steps N]
 //! [--repeat R]`. Prints one JSON object: best ns per step of each variant and the checksums.
 
@@ -147,7 +156,7 @@ fn best(repeat: usize, steps: usize, mut run: impl FnMut() -> f64) -> (f64, f64)
 }
 
 /// Fixed-size observer and controller: (observer ns, checksum, controller ns, checksum).
-fn fixed<const NX: usize, const NU: usize, const NY: usize>(
+fn fixed<const NX: usize, const NU: usize, const NY: usize, const STATE_THROUGH_MEMORY: bool>(
     d: &Data,
     steps: usize,
     repeat: usize,
@@ -175,10 +184,19 @@ fn fixed<const NX: usize, const NU: usize, const NY: usize>(
         let mut o = obs.clone();
         o.reset(&reset);
         let mut acc = 0.0;
-        for k in 0..steps {
-            let i = k % n;
-            let _ = o.update(black_box(&ys[i]), black_box(&us[i]));
-            acc += o.estimate()[0];
+        if STATE_THROUGH_MEMORY {
+            for k in 0..steps {
+                let i = k % n;
+                let o = black_box(&mut o);
+                let _ = o.update(black_box(&ys[i]), black_box(&us[i]));
+                acc += o.estimate()[0];
+            }
+        } else {
+            for k in 0..steps {
+                let i = k % n;
+                let _ = o.update(black_box(&ys[i]), black_box(&us[i]));
+                acc += o.estimate()[0];
+            }
         }
         acc
     });
@@ -191,9 +209,17 @@ fn fixed<const NX: usize, const NU: usize, const NY: usize>(
             let mut c = ctl.clone();
             c.observer_mut().reset(&reset);
             let mut acc = 0.0;
-            for k in 0..steps {
-                let out = c.step(black_box(&ys[k % n]));
-                acc += out.u[0];
+            if STATE_THROUGH_MEMORY {
+                for k in 0..steps {
+                    let c = black_box(&mut c);
+                    let out = c.step(black_box(&ys[k % n]));
+                    acc += out.u[0];
+                }
+            } else {
+                for k in 0..steps {
+                    let out = c.step(black_box(&ys[k % n]));
+                    acc += out.u[0];
+                }
             }
             acc
         });
@@ -249,7 +275,7 @@ fn dynamic(d: &Data, steps: usize, repeat: usize) -> Result<Value, String> {
     Ok(out)
 }
 
-fn run() -> Result<Value, String> {
+fn run<const STATE_THROUGH_MEMORY: bool>() -> Result<Value, String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let opt = |name: &str, default: usize| -> Result<usize, String> {
         match args.iter().position(|a| a == name) {
@@ -269,13 +295,20 @@ fn run() -> Result<Value, String> {
     let repeat = opt("--repeat", 50)?;
     let d = read(path)?;
     let mut out = match (d.nx, d.nu, d.ny) {
-        (4, 2, 2) => fixed::<4, 2, 2>(&d, steps, repeat)?,
-        (14, 7, 7) => fixed::<14, 7, 7>(&d, steps, repeat)?,
+        (4, 2, 2) => fixed::<4, 2, 2, STATE_THROUGH_MEMORY>(&d, steps, repeat)?,
+        (14, 7, 7) => fixed::<14, 7, 7, STATE_THROUGH_MEMORY>(&d, steps, repeat)?,
         _ => json!({}),
     };
-    let dy = dynamic(&d, steps, repeat)?;
-    for (k, v) in dy.as_object().into_iter().flatten() {
-        out[k] = v.clone();
+    if STATE_THROUGH_MEMORY {
+        let fixed = std::mem::take(&mut out);
+        for (k, v) in fixed.as_object().into_iter().flatten() {
+            out[format!("{k}_mem")] = v.clone();
+        }
+    } else {
+        let dy = dynamic(&d, steps, repeat)?;
+        for (k, v) in dy.as_object().into_iter().flatten() {
+            out[k] = v.clone();
+        }
     }
     out["steps"] = json!(steps);
     out["repeat"] = json!(repeat);
@@ -283,8 +316,9 @@ fn run() -> Result<Value, String> {
     Ok(out)
 }
 
-fn main() -> ExitCode {
-    match run() {
+/// Runs the program; `time_step_mem` calls it with `STATE_THROUGH_MEMORY`.
+pub fn main_with<const STATE_THROUGH_MEMORY: bool>() -> ExitCode {
+    match run::<STATE_THROUGH_MEMORY>() {
         Ok(v) => {
             println!("{v}");
             ExitCode::SUCCESS
@@ -294,4 +328,9 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+#[allow(dead_code)] // `time_step_mem` includes this file as a module and has its own `main`.
+fn main() -> ExitCode {
+    main_with::<false>()
 }
