@@ -132,8 +132,9 @@ pub fn linearize(
     check_workspace(model, ws)?;
     expand_positions(model, q0, &mut ws.qt);
     expand_rates(model, &qd0, &mut ws.vt);
-    let qdd0 = match linearize_tree(model, ws, tau0.as_slice(), options.damping, &mut a, &mut b)? {
-        Some(qdd) => DVector::from_vec(qdd),
+    let (qdd0, finite) = match linearize_tree(model, ws, tau0.as_slice(), options.damping, &mut a, &mut b)? {
+        // The tree path checked the entries it wrote (the others are 0 or 1).
+        Some((qdd, finite)) => (DVector::from_vec(qdd), finite),
         None => {
             // Mimic followers couple tree joints through one coordinate: the dense path.
             aba_derivatives(model, ws, q0, &qd0, &tau0, options.damping)?;
@@ -143,12 +144,13 @@ pub fn linearize(
             a.view_mut((n, 0), (n, n)).copy_from(&ws.dqdd_dq);
             a.view_mut((n, n), (n, n)).copy_from(&ws.dqdd_dv);
             b.view_mut((n, 0), (n, n)).copy_from(&ws.minv);
-            ws.qdd.clone()
+            let finite = a.iter().chain(b.iter()).chain(ws.qdd.iter()).all(|x| x.is_finite());
+            (ws.qdd.clone(), finite)
         }
     };
     // Finite inputs whose dynamics overflow f64 (e.g. q̇0 = 1e200: the Coriolis terms are
     // quadratic in it): blame the operating point, not "matrix A has a non-finite entry".
-    if a.iter().chain(b.iter()).chain(qdd0.iter()).any(|x| !x.is_finite()) {
+    if !finite {
         let (what, value) = [("q0", q0), ("qd0", &qd0), ("tau0", &tau0)]
             .into_iter()
             .map(|(w, v)| (w, v.amax()))

@@ -102,7 +102,7 @@ fn factor(model: &Model, ws: &mut Workspace) -> Result<()> {
 
 /// Columns solved together: the passes run over the joints once for all of them, with the
 /// columns as the lanes of short arrays that the compiler vectorizes.
-const LANES: usize = 4;
+const LANES: usize = 8;
 type Lanes = [f64; LANES];
 type LaneVector = [Lanes; 6];
 
@@ -110,9 +110,16 @@ type LaneVector = [Lanes; 6];
 struct Factor<'a> {
     tree: &'a Tree,
     parent: &'a [Option<usize>],
-    s: &'a [Vector6<f64>],
-    u: &'a [Vector6<f64>],
+    s: &'a [V6],
+    u: &'a [V6],
     d_inv: &'a [f64],
+}
+
+/// A spatial vector as a plain array (indexing without bounds checks in the lane loops).
+type V6 = [f64; 6];
+
+fn arrays(v: &[Vector6<f64>]) -> Vec<V6> {
+    v.iter().map(|x| std::array::from_fn(|r| x[r])).collect()
 }
 
 /// `x_l ← M⁻¹ x_l` for the [`LANES`] columns `x` in two `O(n)` passes over the factorization:
@@ -178,30 +185,202 @@ fn solve(f: &Factor<'_>, w: &mut [LaneVector], a: &mut [LaneVector], x: &mut [&m
     }
 }
 
-/// Solves rows `rows` of the consecutive columns (length `ld` each) in `block` (at most
-/// [`LANES`] of them), the missing lanes taken from `pad`.
-fn solve_block(
-    f: &Factor<'_>,
-    w: &mut [LaneVector],
-    a: &mut [LaneVector],
-    block: &mut [f64],
-    ld: usize,
-    rows: std::ops::Range<usize>,
-    pad: &mut [Vec<f64>],
-) {
-    let mut cols: Vec<&mut [f64]> = block.chunks_mut(ld).map(|c| &mut c[rows.clone()]).collect();
-    let missing = LANES - cols.len();
-    for p in pad.iter_mut().take(missing) {
-        p.fill(0.0);
-        cols.push(&mut p[..]);
+/// Which right-hand sides a [`solve_columns`] call builds for its columns `j`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Rhs {
+    /// `−∂τ/∂q_j` (so that the solve gives `∂q̈/∂q_j`).
+    Position,
+    /// `−∂τ/∂q̇_j`, viscous damping included.
+    Velocity,
+    /// The unit vector `e_j` (a column of `M⁻¹`).
+    Unit,
+}
+
+/// What [`solve_columns`] reads besides the factorization: the RNEA derivative terms.
+struct Terms<'a> {
+    phi: &'a [Vector6<f64>],
+    gamma: &'a [Vector6<f64>],
+    sdot: &'a [Vector6<f64>],
+    beta: &'a [Vector6<f64>],
+    row_r: &'a [V6],
+    row_s: &'a [V6],
+    viscous: &'a [f64],
+}
+
+/// Scratch of [`solve_columns`]: per joint the lanes of `w` (backward), `a` (forward) and of the
+/// right-hand side as the backward pass leaves it.
+struct Scratch {
+    w: Vec<LaneVector>,
+    a: Vec<LaneVector>,
+    x: Vec<Lanes>,
+}
+
+/// `Σ_r c_r v_r` per lane.
+#[inline(always)]
+fn lane_dot(c: &V6, v: &LaneVector) -> Lanes {
+    let mut out = [0.0; LANES];
+    for (cr, vr) in c.iter().zip(v) {
+        for (o, x) in out.iter_mut().zip(vr) {
+            *o += cr * x;
+        }
     }
-    solve(f, w, a, &mut cols);
+    out
+}
+
+/// `base + c xᵀ` (row `r`, lane `l`: `base_rl + c_r x_l`).
+#[inline(always)]
+fn lane_axpy(base: &LaneVector, c: &V6, x: &Lanes) -> LaneVector {
+    let mut out = *base;
+    for (or, cr) in out.iter_mut().zip(c) {
+        for (o, xl) in or.iter_mut().zip(x) {
+            *o += cr * xl;
+        }
+    }
+    out
+}
+
+/// Solves `M q̈ = x` for the right-hand sides `x` of kind `rhs` of the columns `j0..j0 + out.len()`
+/// (at most [`LANES`]) and writes `q̈` into `out` (rows `0..n` of each). The right-hand side is
+/// built inside the backward pass, lane by lane from the derivative terms: for a row `i ≼ j` it is
+/// `S_iᵀ φ_j` (or `γ_j`), for `j ≺ i` the row terms against `Ṡ_j`, `β_j` (or `S_j`), else zero,
+/// as in [`super::derivatives`]. Returns false when an entry written is not finite.
+fn solve_columns(
+    f: &Factor<'_>,
+    t: &Terms<'_>,
+    rhs: Rhs,
+    j0: usize,
+    scratch: &mut Scratch,
+    out: &mut [&mut [f64]],
+) -> bool {
+    let nt = f.s.len();
+    let count = out.len();
+    debug_assert!((1..=LANES).contains(&count));
+    let last = &f.tree.last;
+    // The lanes' columns; a missing lane repeats the last column and is not written.
+    let cols: [usize; LANES] = std::array::from_fn(|l| j0 + l.min(count - 1));
+    // Per lane: the column's vector for rows i ≼ j, and the two for rows j ≺ i (against the
+    // row terms R_i and S-row terms of row i), signed so that the sum is −∂τ_i/∂x_j.
+    let mut anc_v: LaneVector = [[0.0; LANES]; 6];
+    let mut dsc_a: LaneVector = [[0.0; LANES]; 6];
+    let mut dsc_b: LaneVector = [[0.0; LANES]; 6];
+    let mut diag: Lanes = [0.0; LANES];
+    for (l, &j) in cols.iter().enumerate() {
+        let (v, da, db) = match rhs {
+            Rhs::Position => (t.phi[j], t.sdot[j], -t.beta[j]),
+            Rhs::Velocity => (t.gamma[j], f.s[j].into(), t.sdot[j] * 2.0),
+            Rhs::Unit => (Vector6::zeros(), Vector6::zeros(), Vector6::zeros()),
+        };
+        for r in 0..6 {
+            anc_v[r][l] = v[r];
+            dsc_a[r][l] = da[r];
+            dsc_b[r][l] = db[r];
+        }
+        diag[l] = match rhs {
+            Rhs::Velocity => t.viscous[j],
+            Rhs::Unit => 1.0,
+            Rhs::Position => 0.0,
+        };
+    }
+    // Rows after the last descendant of the block's columns have a zero right-hand side and,
+    // with all their subtrees, pass nothing up: the backward pass starts below them.
+    let kmax = match rhs {
+        Rhs::Unit => cols[LANES - 1],
+        _ => cols.iter().map(|&j| last[j]).max().unwrap_or(0),
+    };
+    let min_last = cols.iter().map(|&j| last[j]).min().unwrap_or(0);
+    let Scratch { w, a, x } = scratch;
+    for k in (0..=kmax).rev() {
+        let mut p = [[0.0; LANES]; 6];
+        for &c in &f.tree.children[f.tree.start[k]..f.tree.start[k + 1]] {
+            if c > kmax {
+                continue;
+            }
+            for (pr, wr) in p.iter_mut().zip(&w[c]) {
+                for (pl, wl) in pr.iter_mut().zip(wr) {
+                    *pl += wl;
+                }
+            }
+        }
+        let (s, u, d) = (&f.s[k], &f.u[k], f.d_inv[k]);
+        // The right-hand side of row k for each lane.
+        let mut xk: Lanes = [0.0; LANES];
+        if rhs == Rhs::Unit {
+            for (v, &j) in xk.iter_mut().zip(&cols) {
+                *v = if j == k { 1.0 } else { 0.0 };
+            }
+        } else {
+            // Row k is below every column (a descendant of each) in most rows of a block, or
+            // above every column: then only one side of the right-hand side is computed.
+            let last_k = last[k];
+            let below = |j: usize| j < k && k <= last[j];
+            let above = |j: usize| k <= j && j <= last_k;
+            let down = || {
+                let (da, db) = (lane_dot(&t.row_r[k], &dsc_a), lane_dot(&t.row_s[k], &dsc_b));
+                std::array::from_fn::<f64, LANES, _>(|l| da[l] + db[l])
+            };
+            // The columns are increasing: all of them are strict ancestors of row k when the
+            // last is before k and k is in the subtree of the first with the shortest subtree.
+            if cols[LANES - 1] < k && k <= min_last {
+                for (v, d) in xk.iter_mut().zip(down()) {
+                    *v = -d;
+                }
+            } else if k < cols[0] && cols[LANES - 1] <= last_k {
+                for (v, up) in xk.iter_mut().zip(lane_dot(s, &anc_v)) {
+                    *v = -up;
+                }
+            } else {
+                let (up, down) = (lane_dot(s, &anc_v), down());
+                for (l, &j) in cols.iter().enumerate() {
+                    let v = if above(j) {
+                        up[l] + if j == k { diag[l] } else { 0.0 }
+                    } else if below(j) {
+                        down[l]
+                    } else {
+                        0.0
+                    };
+                    xk[l] = -v;
+                }
+            }
+        }
+        let sp = lane_dot(s, &p);
+        let mut scaled: Lanes = [0.0; LANES];
+        for ((v, sc), spl) in xk.iter_mut().zip(scaled.iter_mut()).zip(&sp) {
+            *v -= spl;
+            *sc = *v * d;
+        }
+        x[k] = xk;
+        w[k] = lane_axpy(&p, u, &scaled);
+    }
+    for k in 0..nt {
+        let ap = match f.parent[k] {
+            Some(p) => a[p],
+            None => [[0.0; LANES]; 6],
+        };
+        let (s, u, d) = (&f.s[k], &f.u[k], f.d_inv[k]);
+        let ua = lane_dot(u, &ap);
+        let mut qdd: Lanes = if k <= kmax { x[k] } else { [0.0; LANES] };
+        for (v, ual) in qdd.iter_mut().zip(&ua) {
+            *v = (*v - ual) * d;
+        }
+        x[k] = qdd;
+        a[k] = lane_axpy(&ap, s, &qdd);
+    }
+    // The lanes out to their columns.
+    let mut finite = true;
+    for (l, o) in out.iter_mut().enumerate() {
+        for (ok, xk) in o.iter_mut().zip(x.iter()) {
+            *ok = xk[l];
+            finite &= ok.is_finite();
+        }
+    }
+    finite
 }
 
 /// The linearization's dynamic blocks for a model without mimic followers, in `O(n²)` time and
 /// no `n × n` scratch: with `n` coordinates, writes `∂q̈/∂q` into `a[n.., ..n]`, `∂q̈/∂q̇` into
 /// `a[n.., n..]` and `M⁻¹` into `b[n.., ..]` (`a` is `2n × 2n`, `b` is `2n × n`, both zero on
-/// entry), and returns `q̈` at `(ws.qt, ws.vt)` under the joint forces `tau`. Returns `None`,
+/// entry), and returns `q̈` at `(ws.qt, ws.vt)` under the joint forces `tau`, with whether
+/// it and every entry written are finite. Returns `None`,
 /// with nothing written, for a model it does not apply to: mimic followers, a tree joint that is
 /// not coordinate `k`, or subtrees that are not contiguous ranges of joints.
 ///
@@ -213,7 +392,7 @@ pub(crate) fn linearize_tree(
     damping: Damping,
     a: &mut DMatrix<f64>,
     b: &mut DMatrix<f64>,
-) -> Result<Option<Vec<f64>>> {
+) -> Result<Option<(Vec<f64>, bool)>> {
     let n = model.joints.len();
     let one_to_one = model.joints.iter().enumerate().all(|(k, j)| j.coordinate == k && j.multiplier == 1.0);
     if model.has_followers || !one_to_one || n < DENSE_BELOW {
@@ -234,19 +413,22 @@ pub(crate) fn linearize_tree(
         .collect();
     kinematics(model, ws);
     factor(model, ws)?;
-    let mut w = vec![[[0.0; LANES]; 6]; n];
-    let mut acc = vec![[[0.0; LANES]; 6]; n];
-    let mut pad = vec![vec![0.0; n]; LANES];
-    // q̈ = M⁻¹ (τ − b(q, q̇) − D q̇).
+    let mut scratch =
+        Scratch { w: vec![[[0.0; LANES]; 6]; n], a: vec![[[0.0; LANES]; 6]; n], x: vec![[0.0; LANES]; n] };
+    // q̈ = M⁻¹ (τ − b(q, q̇) − D q̇): the old lane solve on one column.
     ws.at.fill(0.0);
     rnea_in_place(model, ws, &base_acceleration(model));
     let mut qdd: Vec<f64> = (0..n).map(|k| tau[k] - ws.taut[k] - viscous[k] * ws.vt[k]).collect();
     {
-        let f = Factor { tree: &tree, parent: &parent, s: &ws.s, u: &ws.u_vec, d_inv: &ws.d_inv };
-        solve_block(&f, &mut w, &mut acc, &mut qdd, n, 0..n, &mut pad);
+        let (s6, u6) = (arrays(&ws.s), arrays(&ws.u_vec));
+        let f = Factor { tree: &tree, parent: &parent, s: &s6, u: &u6, d_inv: &ws.d_inv };
+        let mut pad = vec![vec![0.0; n]; LANES - 1];
+        let mut cols: Vec<&mut [f64]> = vec![&mut qdd[..]];
+        cols.extend(pad.iter_mut().map(|p| &mut p[..]));
+        solve(&f, &mut scratch.w, &mut scratch.a, &mut cols);
     }
-    // ∂τ/∂(q, q̇) of RNEA at that acceleration, column by column, then −M⁻¹ times them, and
-    // the columns of M⁻¹, [`LANES`] columns at a time.
+    // ∂τ/∂(q, q̇) of RNEA at that acceleration, then −M⁻¹ times them, and the columns of M⁻¹,
+    // [`LANES`] columns at a time, each right-hand side built inside its solve.
     ws.at.copy_from_slice(&qdd);
     rnea_derivative_terms(model, ws);
     let ld = 2 * n;
@@ -255,39 +437,25 @@ pub(crate) fn linearize_tree(
         right[i * ld + i] = 1.0;
     }
     let bs = b.as_mut_slice();
-    let f = Factor { tree: &tree, parent: &parent, s: &ws.s, u: &ws.u_vec, d_inv: &ws.d_inv };
+    let (s6, u6) = (arrays(&ws.s), arrays(&ws.u_vec));
+    let (row_r, row_s) = (arrays(&ws.row_r), arrays(&ws.row_s));
+    let f = Factor { tree: &tree, parent: &parent, s: &s6, u: &u6, d_inv: &ws.d_inv };
+    let t = Terms {
+        phi: &ws.phi,
+        gamma: &ws.gamma,
+        sdot: &ws.sdot,
+        beta: &ws.beta,
+        row_r: &row_r,
+        row_s: &row_s,
+        viscous: &viscous,
+    };
+    let mut finite = qdd.iter().all(|v| v.is_finite());
     let blocks = left.chunks_mut(LANES * ld).zip(right.chunks_mut(LANES * ld)).zip(bs.chunks_mut(LANES * ld));
     for (g, ((bq, bv), bb)) in blocks.enumerate() {
-        let j0 = g * LANES;
-        let count = bq.len() / ld;
-        for (jj, (cq, cv)) in bq.chunks_mut(ld).zip(bv.chunks_mut(ld)).enumerate() {
-            let j = j0 + jj;
-            let (cq, cv) = (&mut cq[n..], &mut cv[n..]);
-            // i ≼ j (i from j up to the root): S_iᵀ φ_j and S_iᵀ γ_j.
-            let mut i = Some(j);
-            while let Some(r) = i {
-                cq[r] = ws.s[r].dot(&ws.phi[j]);
-                cv[r] = ws.s[r].dot(&ws.gamma[j]);
-                i = parent[r];
-            }
-            // j ≺ i: the strict descendants of j, the range after it.
-            for r in j + 1..=tree.last[j] {
-                cq[r] = ws.row_r[r].dot(&ws.sdot[j]) - ws.row_s[r].dot(&ws.beta[j]);
-                cv[r] = 2.0 * ws.row_s[r].dot(&ws.sdot[j]) + ws.row_r[r].dot(&ws.s[j]);
-            }
-            cv[j] += viscous[j];
+        for (blk, rhs) in [(bq, Rhs::Position), (bv, Rhs::Velocity), (bb, Rhs::Unit)] {
+            let mut out: Vec<&mut [f64]> = blk.chunks_mut(ld).map(|c| &mut c[n..]).collect();
+            finite &= solve_columns(&f, &t, rhs, g * LANES, &mut scratch, &mut out);
         }
-        for blk in [&mut *bq, &mut *bv] {
-            solve_block(&f, &mut w, &mut acc, blk, ld, n..2 * n, &mut pad);
-            for c in blk.chunks_mut(ld) {
-                c[n..].iter_mut().for_each(|x| *x = -*x);
-            }
-        }
-        for (jj, cb) in bb.chunks_mut(ld).enumerate() {
-            cb[n + j0 + jj] = 1.0;
-        }
-        solve_block(&f, &mut w, &mut acc, bb, ld, n..2 * n, &mut pad);
-        debug_assert!(count <= LANES);
     }
-    Ok(Some(qdd))
+    Ok(Some((qdd, finite)))
 }
