@@ -239,6 +239,8 @@ fn lane_axpy(base: &LaneVector, c: &V6, x: &Lanes) -> LaneVector {
     out
 }
 
+const ZERO_LANES: LaneVector = [[0.0; LANES]; 6];
+
 /// Solves `M q̈ = x` for the right-hand sides `x` of kind `rhs` of the columns `j0..j0 + out.len()`
 /// (at most [`LANES`]) and writes `q̈` into `out` (rows `0..n` of each). The right-hand side is
 /// built inside the backward pass, lane by lane from the derivative terms: for a row `i ≼ j` it is
@@ -353,17 +355,18 @@ fn solve_columns(
     }
     for k in 0..nt {
         let ap = match f.parent[k] {
-            Some(p) => a[p],
-            None => [[0.0; LANES]; 6],
+            Some(p) => &a[p],
+            None => &ZERO_LANES,
         };
         let (s, u, d) = (&f.s[k], &f.u[k], f.d_inv[k]);
-        let ua = lane_dot(u, &ap);
+        let ua = lane_dot(u, ap);
         let mut qdd: Lanes = if k <= kmax { x[k] } else { [0.0; LANES] };
         for (v, ual) in qdd.iter_mut().zip(&ua) {
             *v = (*v - ual) * d;
         }
         x[k] = qdd;
-        a[k] = lane_axpy(&ap, s, &qdd);
+        let ak = lane_axpy(ap, s, &qdd);
+        a[k] = ak;
     }
     // The lanes out to their columns.
     let mut finite = true;
