@@ -292,17 +292,23 @@ fn solve_columns(
     let min_last = cols.iter().map(|&j| last[j]).min().unwrap_or(0);
     let Scratch { w, a, x } = scratch;
     for k in (0..=kmax).rev() {
-        let mut p = [[0.0; LANES]; 6];
-        for &c in &f.tree.children[f.tree.start[k]..f.tree.start[k + 1]] {
-            if c > kmax {
-                continue;
-            }
-            for (pr, wr) in p.iter_mut().zip(&w[c]) {
-                for (pl, wl) in pr.iter_mut().zip(wr) {
-                    *pl += wl;
+        // What the children pass up: read in place for the one child of a chain's joint.
+        let mut sum = [[0.0; LANES]; 6];
+        let kids = &f.tree.children[f.tree.start[k]..f.tree.start[k + 1]];
+        let p: &LaneVector = match kids {
+            [] => &ZERO_LANES,
+            [c] if *c <= kmax => &w[*c],
+            _ => {
+                for &c in kids.iter().filter(|&&c| c <= kmax) {
+                    for (pr, wr) in sum.iter_mut().zip(&w[c]) {
+                        for (pl, wl) in pr.iter_mut().zip(wr) {
+                            *pl += wl;
+                        }
+                    }
                 }
+                &sum
             }
-        }
+        };
         let (s, u, d) = (&f.s[k], &f.u[k], f.d_inv[k]);
         // The right-hand side of row k for each lane.
         let mut xk: Lanes = [0.0; LANES];
@@ -344,14 +350,15 @@ fn solve_columns(
                 }
             }
         }
-        let sp = lane_dot(s, &p);
+        let sp = lane_dot(s, p);
         let mut scaled: Lanes = [0.0; LANES];
         for ((v, sc), spl) in xk.iter_mut().zip(scaled.iter_mut()).zip(&sp) {
             *v -= spl;
             *sc = *v * d;
         }
         x[k] = xk;
-        w[k] = lane_axpy(&p, u, &scaled);
+        let wk = lane_axpy(p, u, &scaled);
+        w[k] = wk;
     }
     for k in 0..nt {
         let ap = match f.parent[k] {
