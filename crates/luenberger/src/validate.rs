@@ -6,9 +6,9 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 /// Fails with [`Error::NonFinite`] at the first NaN or infinite entry (row-major scan order).
 pub fn finite(what: &'static str, m: &DMatrix<f64>) -> Result<()> {
-    // The common case in storage order (contiguous, column-major); only a failing matrix is
-    // walked again by rows, so the entry reported is still the first in reading order.
-    if m.iter().all(|v| v.is_finite()) {
+    // The common case on the contiguous storage (column-major); only a failing matrix is walked
+    // again by rows, so the entry reported is still the first in reading order.
+    if all_finite(m.as_slice()) {
         return Ok(());
     }
     for i in 0..m.nrows() {
@@ -22,8 +22,19 @@ pub fn finite(what: &'static str, m: &DMatrix<f64>) -> Result<()> {
     Ok(())
 }
 
+/// True when every entry is finite: a branch-free test per block of entries (it vectorizes),
+/// stopping at the first block with a NaN or an infinity. About one instruction per entry,
+/// against about fourteen for the matrix's element iterator (a 1000-link linearization checks
+/// 9 M entries).
+fn all_finite(s: &[f64]) -> bool {
+    s.chunks(64).all(|block| block.iter().fold(true, |ok, v| ok & v.is_finite()))
+}
+
 /// Fails with [`Error::NonFinite`] (column 0) at the first NaN or infinite entry of a vector.
 pub fn finite_vector(what: &'static str, v: &DVector<f64>) -> Result<()> {
+    if all_finite(v.as_slice()) {
+        return Ok(());
+    }
     for (i, &value) in v.iter().enumerate() {
         if !value.is_finite() {
             return Err(Error::NonFinite { what, row: i, col: 0, value });
@@ -88,4 +99,35 @@ pub fn finite_poles(poles: &[Complex<f64>]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finite_reports_the_first_bad_entry_in_reading_order_wherever_it_lies() {
+        // 9 x 20 = 180 entries: three storage blocks of 64, the last one partial.
+        let clean = DMatrix::from_fn(9, 20, |i, j| (i * 20 + j) as f64 - 90.0);
+        assert!(finite("A", &clean).is_ok());
+        for &(i, j, value) in
+            &[(0, 0, f64::NAN), (8, 19, f64::INFINITY), (3, 7, f64::NEG_INFINITY), (8, 7, f64::NAN)]
+        {
+            let mut m = clean.clone();
+            m[(i, j)] = value;
+            match finite("A", &m) {
+                Err(Error::NonFinite { what: "A", row, col, .. }) => assert_eq!((row, col), (i, j)),
+                other => panic!("({i}, {j}): {other:?}"),
+            }
+        }
+        // Two bad entries: the one first by rows is reported, though the other is first in storage.
+        let mut m = clean.clone();
+        m[(5, 0)] = f64::NAN;
+        m[(0, 12)] = f64::INFINITY;
+        assert!(matches!(finite("A", &m), Err(Error::NonFinite { row: 0, col: 12, .. })));
+        let mut v = DVector::from_element(130, 1.0);
+        assert!(finite_vector("x", &v).is_ok());
+        v[129] = f64::NAN;
+        assert!(matches!(finite_vector("x", &v), Err(Error::NonFinite { row: 129, col: 0, .. })));
+    }
 }
