@@ -93,14 +93,15 @@ impl SchurState {
         let mut zt = DMatrix::identity(s, s);
         qr.q_tr_mul(&mut zt);
         let z = zt.transpose();
-        let saved = (self.t.clone(), self.q.clone(), self.b.clone(), self.k.clone());
-        self.rotate(j, &z);
-        // The new lower-left block (rows j+q.., cols j..j+q) must vanish.
-        let resid = self.t.view((j + q, j), (p, q)).norm();
+        // The new lower-left block (rows j+q.., cols j..j+q) must vanish. `T` is block upper
+        // triangular, so the new diagonal block is `Zᵀ T_jj Z` of the old `s x s` one alone: the
+        // test needs no copy of the state (a copy per swap made the placement O(n⁴)).
+        let trial = (&zt * self.t.view((j, j), (s, s))) * &z;
+        let resid = trial.view((q, 0), (p, q)).norm();
         if !(resid <= SWAP_RESIDUAL_FACTOR * f64::EPSILON * scale) {
-            (self.t, self.q, self.b, self.k) = saved;
             return false;
         }
+        self.rotate(j, &z);
         for c in 0..q {
             for r in 0..p {
                 self.t[(j + q + r, j + c)] = 0.0;
