@@ -1,15 +1,98 @@
 //! The admissible-subspace bases: a Hessenberg solve and a Cholesky QR per pole, an SVD null
 //! space where the solve is singular (see the parent module's docs).
 
+use super::C64;
 use crate::error::{Error, Result};
 use crate::linalg;
 use nalgebra::{ComplexField, DMatrix};
+use wide::f64x4;
+
+/// The scalar types of the basis solves (`f64` for real poles, `C64` for pairs) with the two
+/// row operations of the solve written as whole 4-lane vector operations. Each entry is computed
+/// exactly as the plain loop `x ∓= a * y` would (one product, one addition, no fused
+/// multiply-add), so results are bit-identical to it; the plain loop was left scalar by the
+/// compiler (the rows come from one buffer split in two).
+pub(super) trait Lane: ComplexField<RealField = f64> + Copy {
+    /// `x[i] -= a * y[i]`.
+    fn sub_scaled(x: &mut [Self], a: Self, y: &[Self]);
+    /// `x[i] += a * y[i]`.
+    fn add_scaled(x: &mut [Self], a: Self, y: &[Self]);
+}
+
+#[inline(always)]
+fn load(v: &[f64]) -> f64x4 {
+    f64x4::from([v[0], v[1], v[2], v[3]])
+}
+
+#[inline(always)]
+fn store(v: &mut [f64], x: f64x4) {
+    v[..4].copy_from_slice(&x.to_array());
+}
+
+/// `x[i] += sign · (a * y[i])` on flat `f64` slices, four entries at a time.
+#[inline(always)]
+fn real_update<const SUB: bool>(x: &mut [f64], a: f64, y: &[f64]) {
+    let y = &y[..x.len()];
+    let av = f64x4::splat(a);
+    let mut xc = x.chunks_exact_mut(4);
+    let mut yc = y.chunks_exact(4);
+    for (xs, ys) in (&mut xc).zip(&mut yc) {
+        let p = av * load(ys);
+        store(xs, if SUB { load(xs) - p } else { load(xs) + p });
+    }
+    for (xi, yi) in xc.into_remainder().iter_mut().zip(yc.remainder()) {
+        *xi = if SUB { *xi - a * *yi } else { *xi + a * *yi };
+    }
+}
+
+impl Lane for f64 {
+    fn sub_scaled(x: &mut [f64], a: f64, y: &[f64]) {
+        real_update::<true>(x, a, y);
+    }
+    fn add_scaled(x: &mut [f64], a: f64, y: &[f64]) {
+        real_update::<false>(x, a, y);
+    }
+}
+
+/// `x[i] += sign · (a * y[i])` on complex slices seen as interleaved `(re, im)` pairs, two
+/// entries per vector: `a y = (a_re y_re − a_im y_im, a_re y_im + a_im y_re)`, the products and
+/// the sum in the order of `num_complex`'s `Mul`.
+#[inline(always)]
+fn complex_update<const SUB: bool>(x: &mut [C64], a: C64, y: &[C64]) {
+    let y = &y[..x.len()];
+    let (re, im) = (f64x4::splat(a.re), f64x4::splat(a.im));
+    let signs = f64x4::from([-1.0, 1.0, -1.0, 1.0]);
+    let mut xc = x.chunks_exact_mut(2);
+    let mut yc = y.chunks_exact(2);
+    for (xs, ys) in (&mut xc).zip(&mut yc) {
+        let yv = f64x4::from([ys[0].re, ys[0].im, ys[1].re, ys[1].im]);
+        let swapped = f64x4::from([ys[0].im, ys[0].re, ys[1].im, ys[1].re]);
+        // (a_re y_re) + (−(a_im y_im)), (a_re y_im) + (a_im y_re): as `Mul` rounds them.
+        let p = re * yv + signs * (im * swapped);
+        let xv = f64x4::from([xs[0].re, xs[0].im, xs[1].re, xs[1].im]);
+        let v = (if SUB { xv - p } else { xv + p }).to_array();
+        xs[0] = C64::new(v[0], v[1]);
+        xs[1] = C64::new(v[2], v[3]);
+    }
+    for (xi, yi) in xc.into_remainder().iter_mut().zip(yc.remainder()) {
+        *xi = if SUB { *xi - a * *yi } else { *xi + a * *yi };
+    }
+}
+
+impl Lane for C64 {
+    fn sub_scaled(x: &mut [C64], a: C64, y: &[C64]) {
+        complex_update::<true>(x, a, y);
+    }
+    fn add_scaled(x: &mut [C64], a: C64, y: &[C64]) {
+        complex_update::<false>(x, a, y);
+    }
+}
 
 /// Orthonormal basis (n x d, d ≥ r) of `{ z : [H − λI, F] z = 0 }` in the Hessenberg coordinates:
 /// real arithmetic for a real pole (the subspace is real), complex for a pair. Where the
 /// Hessenberg solve is singular (an uncontrollable mode, or a zero of the subsystem), the SVD null
 /// space, which is orthonormal already.
-pub(super) fn admissible_basis<T: ComplexField<RealField = f64> + Copy>(
+pub(super) fn admissible_basis<T: Lane>(
     solver: &mut BasisSolver<T>,
     h: &DMatrix<f64>,
     f: &DMatrix<f64>,
@@ -41,9 +124,11 @@ pub(super) struct BasisSolver<T> {
     /// The solution `W`, row-major nc x r.
     pub(super) w: Vec<T>,
     pub(super) l: Vec<T>,
+    /// `WᴴW`, lower triangle, row-major r x r.
+    pub(super) gram: Vec<T>,
 }
 
-impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
+impl<T: Lane> BasisSolver<T> {
     pub(super) fn new(h: &DMatrix<f64>, f: &DMatrix<f64>) -> Self {
         let nc = h.nrows();
         let r = f.ncols();
@@ -56,6 +141,7 @@ impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
             m: vec![T::zero(); nc * nc],
             w: vec![T::zero(); nc * r],
             l: vec![T::zero(); r * r],
+            gram: vec![T::zero(); r * r],
         }
     }
 
@@ -91,12 +177,8 @@ impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
             }
             let l = rk1[k] / piv;
             if l != T::zero() {
-                for (x, y) in rk1[k..].iter_mut().zip(&rk[k..]) {
-                    *x -= l * *y;
-                }
-                for (x, y) in bk1.iter_mut().zip(bk.iter()) {
-                    *x -= l * *y;
-                }
+                T::sub_scaled(&mut rk1[k..], l, &rk[k..]);
+                T::sub_scaled(bk1, l, bk);
             }
         }
         if n > 0 && m[n * n - 1].modulus() <= tiny {
@@ -107,10 +189,7 @@ impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
             let (head, done) = b.split_at_mut((i + 1) * nr);
             let bi = &mut head[i * nr..];
             for k in (i + 1..n).rev() {
-                let mik = m[i * n + k];
-                for (x, y) in bi.iter_mut().zip(&done[(k - i - 1) * nr..(k - i) * nr]) {
-                    *x -= mik * *y;
-                }
+                T::sub_scaled(bi, m[i * n + k], &done[(k - i - 1) * nr..(k - i) * nr]);
             }
             let d = m[i * n + i];
             bi.iter_mut().for_each(|x| *x /= d);
@@ -141,13 +220,20 @@ impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
         let (nc, r) = (self.nc, self.r);
         let w = &self.w;
         let l = &mut self.l;
+        // `WᴴW` (lower triangle, row i holds entries j ≤ i) accumulated one row of W at a time,
+        // so every update is contiguous; each entry is summed over the rows in the same order as
+        // a column-by-column dot product would be.
+        let g = &mut self.gram;
+        g.iter_mut().for_each(|v| *v = T::zero());
+        for row in w.chunks_exact(r) {
+            for i in 0..r {
+                T::add_scaled(&mut g[i * r..=i * r + i], row[i].conjugate(), &row[..=i]);
+            }
+        }
         let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
         for j in 0..r {
             for i in j..r {
-                let mut s = T::zero();
-                for row in w.chunks_exact(r) {
-                    s += row[i].conjugate() * row[j];
-                }
+                let mut s = g[i * r + j];
                 if i == j {
                     s += T::one();
                 }
@@ -183,10 +269,7 @@ impl<T: ComplexField<RealField = f64> + Copy> BasisSolver<T> {
             }
             v[nc + j] = T::one();
             for (k, qk) in done.chunks_exact(n).enumerate() {
-                let c = l[j * r + k].conjugate();
-                for (vi, qi) in v.iter_mut().zip(qk) {
-                    *vi -= *qi * c;
-                }
+                T::sub_scaled(v, l[j * r + k].conjugate(), qk);
             }
             let inv = T::from_real(1.0 / l[j * r + j].real());
             v.iter_mut().for_each(|z| *z *= inv);
@@ -262,4 +345,39 @@ fn null_space_svd<T: ComplexField<RealField = f64> + Copy>(
     }
     let d = n - first;
     Ok(DMatrix::from_fn(n, d, |i, k| vt[(order[first + k], i)].conjugate()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The vector row operations round every entry exactly as the plain loops do, at every
+    /// length (whole vectors and remainders).
+    #[test]
+    fn lane_updates_match_the_plain_loops_bit_for_bit() {
+        let v = |k: usize| ((k as f64) * 0.7548776662).sin() * 10f64.powi((k % 7) as i32 - 3);
+        for len in 0..11 {
+            let y: Vec<f64> = (0..len).map(|k| v(k + 3)).collect();
+            let x0: Vec<f64> = (0..len).map(|k| v(k + 50)).collect();
+            let a = v(99);
+            let (mut xs, mut xa) = (x0.clone(), x0.clone());
+            f64::sub_scaled(&mut xs, a, &y);
+            f64::add_scaled(&mut xa, a, &y);
+            for k in 0..len {
+                assert_eq!(xs[k].to_bits(), (x0[k] - a * y[k]).to_bits());
+                assert_eq!(xa[k].to_bits(), (x0[k] + a * y[k]).to_bits());
+            }
+            let yc: Vec<C64> = (0..len).map(|k| C64::new(v(2 * k), v(2 * k + 1))).collect();
+            let xc0: Vec<C64> = (0..len).map(|k| C64::new(v(3 * k + 7), v(5 * k + 1))).collect();
+            let ac = C64::new(v(17), v(18));
+            let (mut xs, mut xa) = (xc0.clone(), xc0.clone());
+            C64::sub_scaled(&mut xs, ac, &yc);
+            C64::add_scaled(&mut xa, ac, &yc);
+            for k in 0..len {
+                let (s, t) = (xc0[k] - ac * yc[k], xc0[k] + ac * yc[k]);
+                assert_eq!((xs[k].re.to_bits(), xs[k].im.to_bits()), (s.re.to_bits(), s.im.to_bits()));
+                assert_eq!((xa[k].re.to_bits(), xa[k].im.to_bits()), (t.re.to_bits(), t.im.to_bits()));
+            }
+        }
+    }
 }
