@@ -769,6 +769,9 @@ pub fn controllability<M: LinearSystem + ?Sized>(model: &M, opts: &AnalysisOptio
 }
 
 /// Observability-form analysis of `(a, c)`; controllability passes the transposed pair.
+/// From this many states on, [`analyze_pair`] runs its three independent parts in parallel.
+const PARALLEL_ANALYSIS_STATES: usize = 48;
+
 fn analyze_pair(
     a: &DMatrix<f64>,
     c: &DMatrix<f64>,
@@ -840,13 +843,10 @@ fn analyze_pair(
     };
     // One Hessenberg form serves the Kalman singular values and the PBH test of every mode.
     let form = linalg::pbh::PbhForm::new(a, c)?;
-    let (kalman_sv, kalman_time_scale) = kalman_singular_values(a, c, Some(&form))?;
-    let matrix_rank = rank_report_of(kalman_sv, n * c.nrows(), n, n, opts.rank_tolerance)?;
     let stability_tolerance = opts.stability_tolerance.unwrap_or_else(|| {
         linalg::scaled_frobenius(DEFAULT_RELATIVE_TOLERANCE, a.iter()).max(DEFAULT_RELATIVE_TOLERANCE)
     });
     let effective_margin = opts.stability_margin + stability_tolerance;
-    let modes = pbh_modes_of(&form, a, c, domain, opts.pbh_tolerance, effective_margin)?;
     // Observability of (A, C) is that of (αA, γC) for any α, γ ≠ 0. With the default tolerance the
     // staircase decides on A and C each scaled by a power of two to unit size, so that its
     // tolerance `√eps·max(‖A‖, ‖C‖, 1)` is relative to both and the verdict does not depend on the
@@ -856,8 +856,23 @@ fn analyze_pair(
         Some(_) => (1.0, 1.0),
         None => (unit_scale(a), unit_scale(c)),
     };
+    // The Kalman singular values, the PBH test and the staircase are independent of each other:
+    // from `PARALLEL_ANALYSIS_STATES` states on they run side by side (the PBH test splits its
+    // modes further). Each is computed exactly as on its own, and the errors are reported in the
+    // same order as one after the other.
+    let kalman = || kalman_singular_values(a, c, Some(&form));
+    let pbh = || pbh_modes_of(&form, a, c, domain, opts.pbh_tolerance, effective_margin);
     let stair =
-        staircase(&(a.transpose() * alpha), &(c.transpose() * gamma), opts.staircase_tolerance, false)?;
+        || staircase(&(a.transpose() * alpha), &(c.transpose() * gamma), opts.staircase_tolerance, false);
+    let (kalman, (modes, stair)) = if n >= PARALLEL_ANALYSIS_STATES {
+        rayon::join(kalman, || rayon::join(pbh, stair))
+    } else {
+        (kalman(), (pbh(), stair()))
+    };
+    let (kalman_sv, kalman_time_scale) = kalman?;
+    let matrix_rank = rank_report_of(kalman_sv, n * c.nrows(), n, n, opts.rank_tolerance)?;
+    let modes = modes?;
+    let stair = stair?;
     let order = stair.order;
     let hidden_modes = if order < n {
         let a22 = stair.a.view((order, order), (n - order, n - order)).into_owned();

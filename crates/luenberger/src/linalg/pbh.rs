@@ -40,6 +40,10 @@ pub const LANCZOS_TOLERANCE: f64 = 1e-8;
 /// than it saves).
 const PARALLEL_STATES: usize = 48;
 
+/// Chunks of modes per rayon thread in [`PbhForm::sigma_mins`] (each chunk allocates one
+/// workspace).
+const PBH_CHUNKS_PER_THREAD: usize = 4;
+
 /// `(Qᵀ A Q, C Q)` with `Qᵀ A Q` upper Hessenberg, both times a power of two `s` that keeps the
 /// entries inside the safe band of the decompositions ([`decomposition_scale`]).
 pub(crate) struct PbhForm {
@@ -205,7 +209,9 @@ impl PbhForm {
             let mut w = PbhWork::new(self.n, self.p);
             unique.iter().map(|&z| self.sigma_min(z, &mut w)).collect()
         } else {
-            let workers = rayon::current_num_threads().max(1).min(unique.len());
+            // A few chunks per thread, so that a thread busy elsewhere (the analysis runs the
+            // Kalman and staircase parts beside this) does not hold back half the modes.
+            let workers = (PBH_CHUNKS_PER_THREAD * rayon::current_num_threads()).max(1).min(unique.len());
             let chunk = unique.len().div_ceil(workers);
             unique
                 .par_chunks(chunk)
