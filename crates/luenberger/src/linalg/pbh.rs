@@ -21,6 +21,7 @@ use super::{decomposition_scale, finite_max_abs, hessenberg_qr, HESSENBERG_STEPS
 use crate::error::Result;
 use nalgebra::{Complex, DMatrix};
 use rayon::prelude::*;
+use wide::f64x4;
 
 /// Bound on the Lanczos steps for one `σ_min` (the dimension of the Krylov space). Each step
 /// costs two triangular solves. A simple smallest singular value converges in a handful; when the
@@ -63,10 +64,6 @@ pub(crate) struct PbhForm {
 pub(crate) struct PbhWork {
     rr: Vec<f64>,
     ri: Vec<f64>,
-    pr: Vec<f64>,
-    pi: Vec<f64>,
-    nr: Vec<f64>,
-    ni: Vec<f64>,
     dr: Vec<f64>,
     di: Vec<f64>,
     xr: Vec<f64>,
@@ -85,10 +82,6 @@ impl PbhWork {
         PbhWork {
             rr: v(n * n),
             ri: v(n * n),
-            pr: v(n),
-            pi: v(n),
-            nr: v(n),
-            ni: v(n),
             dr: v(p * n),
             di: v(p * n),
             xr: v(n),
@@ -246,40 +239,42 @@ impl PbhForm {
     /// at least `floor` in magnitude.
     fn factor_complex(&self, l: Complex<f64>, floor: f64, w: &mut PbhWork) {
         let (n, p) = (self.n, self.p);
-        let PbhWork { rr, ri, pr, pi, nr, ni, dr, di, .. } = w;
-        // The pending row: row 0 of H − λI. Rows of C Q as complex rows.
-        pr.copy_from_slice(&self.h[..n]);
-        pi.fill(0.0);
-        pr[0] -= l.re;
-        pi[0] -= l.im;
+        let PbhWork { rr, ri, dr, di, .. } = w;
+        // The pending row j lives in row j of R (from column j on), and row j + 1 of H − λI is
+        // loaded into row j + 1 of R: the rotations work in place, no row is copied. The one
+        // entry below the diagonal this writes is rotated to zero. Rows of C Q as complex rows.
+        rr[..n].copy_from_slice(&self.h[..n]);
+        ri[..n].fill(0.0);
+        rr[0] -= l.re;
+        ri[0] -= l.im;
         dr.copy_from_slice(&self.g);
         di.fill(0.0);
         for j in 0..n {
+            let (rtop, rnext) = rr.split_at_mut((j + 1) * n);
+            let (itop, inext) = ri.split_at_mut((j + 1) * n);
+            let (pr, pi) = (&mut rtop[j * n + j..], &mut itop[j * n + j..]);
             if j + 1 < n {
-                nr[j..].copy_from_slice(&self.h[(j + 1) * n + j..(j + 2) * n]);
-                ni[j..].fill(0.0);
-                nr[j + 1] -= l.re;
-                ni[j + 1] -= l.im;
-                rotate(&mut pr[j..], &mut pi[j..], &mut nr[j..], &mut ni[j..]);
+                let (nr, ni) = (&mut rnext[j..n], &mut inext[j..n]);
+                nr.copy_from_slice(&self.h[(j + 1) * n + j..(j + 2) * n]);
+                ni.fill(0.0);
+                nr[1] -= l.re;
+                ni[1] -= l.im;
+                rotate(pr, pi, nr, ni);
             }
             for k in 0..p {
                 let row = k * n;
-                rotate(&mut pr[j..], &mut pi[j..], &mut dr[row + j..row + n], &mut di[row + j..row + n]);
+                rotate(pr, pi, &mut dr[row + j..row + n], &mut di[row + j..row + n]);
             }
-            let d = pr[j].hypot(pi[j]);
+            let d = pr[0].hypot(pi[0]);
             if !(d >= floor) {
                 if d > 0.0 {
-                    pr[j] *= floor / d;
-                    pi[j] *= floor / d;
+                    pr[0] *= floor / d;
+                    pi[0] *= floor / d;
                 } else {
-                    pr[j] = floor;
-                    pi[j] = 0.0;
+                    pr[0] = floor;
+                    pi[0] = 0.0;
                 }
             }
-            rr[j * n + j..(j + 1) * n].copy_from_slice(&pr[j..]);
-            ri[j * n + j..(j + 1) * n].copy_from_slice(&pi[j..]);
-            std::mem::swap(pr, nr);
-            std::mem::swap(pi, ni);
         }
     }
 
@@ -287,25 +282,26 @@ impl PbhForm {
     /// the work).
     fn factor_real(&self, l: f64, floor: f64, w: &mut PbhWork) {
         let (n, p) = (self.n, self.p);
-        let PbhWork { rr, pr, nr, dr, .. } = w;
-        pr.copy_from_slice(&self.h[..n]);
-        pr[0] -= l;
+        let PbhWork { rr, dr, .. } = w;
+        rr[..n].copy_from_slice(&self.h[..n]);
+        rr[0] -= l;
         dr.copy_from_slice(&self.g);
         for j in 0..n {
+            let (top, next) = rr.split_at_mut((j + 1) * n);
+            let pr = &mut top[j * n + j..];
             if j + 1 < n {
-                nr[j..].copy_from_slice(&self.h[(j + 1) * n + j..(j + 2) * n]);
-                nr[j + 1] -= l;
-                rotate_real(&mut pr[j..], &mut nr[j..]);
+                let nr = &mut next[j..n];
+                nr.copy_from_slice(&self.h[(j + 1) * n + j..(j + 2) * n]);
+                nr[1] -= l;
+                rotate_real(pr, nr);
             }
             for k in 0..p {
                 let row = k * n;
-                rotate_real(&mut pr[j..], &mut dr[row + j..row + n]);
+                rotate_real(pr, &mut dr[row + j..row + n]);
             }
-            if !(pr[j].abs() >= floor) {
-                pr[j] = if pr[j] < 0.0 { -floor } else { floor };
+            if !(pr[0].abs() >= floor) {
+                pr[0] = if pr[0] < 0.0 { -floor } else { floor };
             }
-            rr[j * n + j..(j + 1) * n].copy_from_slice(&pr[j..]);
-            std::mem::swap(pr, nr);
         }
     }
 }
@@ -593,33 +589,56 @@ fn solve_upper_real(rr: &[f64], n: usize, x: &mut [f64]) {
     }
 }
 
-/// `x ← R⁻¹ x` for `R` upper triangular: back substitution with dot products along rows (in
-/// two pairs of partial sums).
+/// `x ← R⁻¹ x` for `R` upper triangular: back substitution with dot products along rows, each
+/// in 4-lane partial sums (two vectors each for the real and the imaginary part, so that the
+/// additions of one row do not wait on each other).
 fn solve_upper(rr: &[f64], ri: &[f64], n: usize, xr: &mut [f64], xi: &mut [f64]) {
     for j in (0..n).rev() {
         let (rowr, rowi) = (&rr[j * n + j + 1..(j + 1) * n], &ri[j * n + j + 1..(j + 1) * n]);
         let (zr, zi) = (&xr[j + 1..n], &xi[j + 1..n]);
-        let len = rowr.len();
-        let half = len / 2 * 2;
-        let (mut sr, mut si, mut tr, mut ti) = (0.0, 0.0, 0.0, 0.0);
-        let mut k = 0;
-        while k < half {
-            sr += rowr[k] * zr[k] - rowi[k] * zi[k];
-            si += rowr[k] * zi[k] + rowi[k] * zr[k];
-            tr += rowr[k + 1] * zr[k + 1] - rowi[k + 1] * zi[k + 1];
-            ti += rowr[k + 1] * zi[k + 1] + rowi[k + 1] * zr[k + 1];
-            k += 2;
-        }
-        if half < len {
-            sr += rowr[half] * zr[half] - rowi[half] * zi[half];
-            si += rowr[half] * zi[half] + rowi[half] * zr[half];
-        }
-        let (br, bi) = (xr[j] - (sr + tr), xi[j] - (si + ti));
+        let (sr, si) = complex_row_dot(rowr, rowi, zr, zi);
+        let (br, bi) = (xr[j] - sr, xi[j] - si);
         let (dr, di) = (rr[j * n + j], ri[j * n + j]);
         let den = dr * dr + di * di;
         xr[j] = (br * dr + bi * di) / den;
         xi[j] = (bi * dr - br * di) / den;
     }
+}
+
+#[inline(always)]
+fn lanes(v: &[f64]) -> f64x4 {
+    f64x4::from([v[0], v[1], v[2], v[3]])
+}
+
+/// `Σ_k r_k z_k` (no conjugate) of split complex vectors of equal length.
+#[inline(always)]
+fn complex_row_dot(rr: &[f64], ri: &[f64], zr: &[f64], zi: &[f64]) -> (f64, f64) {
+    let len = rr.len();
+    let (ri, zr, zi) = (&ri[..len], &zr[..len], &zi[..len]);
+    let mut acc = [f64x4::ZERO; 4];
+    let mut k = 0;
+    while k + 8 <= len {
+        for h in 0..2 {
+            let o = k + 4 * h;
+            let (a, b, c, d) = (lanes(&rr[o..]), lanes(&ri[o..]), lanes(&zr[o..]), lanes(&zi[o..]));
+            acc[2 * h] += a * c - b * d;
+            acc[2 * h + 1] += a * d + b * c;
+        }
+        k += 8;
+    }
+    if k + 4 <= len {
+        let (a, b, c, d) = (lanes(&rr[k..]), lanes(&ri[k..]), lanes(&zr[k..]), lanes(&zi[k..]));
+        acc[0] += a * c - b * d;
+        acc[1] += a * d + b * c;
+        k += 4;
+    }
+    let (mut sr, mut si) = ((acc[0] + acc[2]).reduce_add(), (acc[1] + acc[3]).reduce_add());
+    while k < len {
+        sr += rr[k] * zr[k] - ri[k] * zi[k];
+        si += rr[k] * zi[k] + ri[k] * zr[k];
+        k += 1;
+    }
+    (sr, si)
 }
 
 #[cfg(test)]
