@@ -616,27 +616,23 @@ fn complex_row_dot(rr: &[f64], ri: &[f64], zr: &[f64], zi: &[f64]) -> (f64, f64)
     let len = rr.len();
     let (ri, zr, zi) = (&ri[..len], &zr[..len], &zi[..len]);
     let mut acc = [f64x4::ZERO; 4];
-    let mut k = 0;
-    while k + 8 <= len {
+    let whole = len / 8 * 8;
+    let blocks = rr[..whole]
+        .chunks_exact(8)
+        .zip(ri[..whole].chunks_exact(8))
+        .zip(zr[..whole].chunks_exact(8).zip(zi[..whole].chunks_exact(8)));
+    for ((a8, b8), (c8, d8)) in blocks {
         for h in 0..2 {
-            let o = k + 4 * h;
-            let (a, b, c, d) = (lanes(&rr[o..]), lanes(&ri[o..]), lanes(&zr[o..]), lanes(&zi[o..]));
+            let (a, b) = (lanes(&a8[4 * h..]), lanes(&b8[4 * h..]));
+            let (c, d) = (lanes(&c8[4 * h..]), lanes(&d8[4 * h..]));
             acc[2 * h] += a * c - b * d;
             acc[2 * h + 1] += a * d + b * c;
         }
-        k += 8;
-    }
-    if k + 4 <= len {
-        let (a, b, c, d) = (lanes(&rr[k..]), lanes(&ri[k..]), lanes(&zr[k..]), lanes(&zi[k..]));
-        acc[0] += a * c - b * d;
-        acc[1] += a * d + b * c;
-        k += 4;
     }
     let (mut sr, mut si) = ((acc[0] + acc[2]).reduce_add(), (acc[1] + acc[3]).reduce_add());
-    while k < len {
+    for k in whole..len {
         sr += rr[k] * zr[k] - ri[k] * zi[k];
         si += rr[k] * zi[k] + ri[k] * zr[k];
-        k += 1;
     }
     (sr, si)
 }
