@@ -17,7 +17,29 @@ pub(super) trait Lane: ComplexField<RealField = f64> + Copy {
     fn sub_scaled(x: &mut [Self], a: Self, y: &[Self]);
     /// `x[i] += a * y[i]`.
     fn add_scaled(x: &mut [Self], a: Self, y: &[Self]);
+    /// `B ← U⁻¹ B` for `U` the upper triangle of the row-major `n x n` matrix `u` and `B` the
+    /// row-major `n x nr` matrix `b` (see [`back_substitute_rows`]).
+    fn back_substitute(u: &[Self], n: usize, b: &mut [Self], nr: usize) {
+        back_substitute_rows(u, n, b, nr, 0, n);
+    }
 }
+
+/// Rows `lo..hi` of `B ← U⁻¹ B` by rows, with the terms of columns `hi..` already subtracted:
+/// `x_i = (b_i − Σ_{i<k<hi} u_ik x_k) / u_ii`, the subtractions in decreasing k.
+fn back_substitute_rows<T: Lane>(u: &[T], n: usize, b: &mut [T], nr: usize, lo: usize, hi: usize) {
+    for i in (lo..hi).rev() {
+        let (head, done) = b.split_at_mut((i + 1) * nr);
+        let bi = &mut head[i * nr..];
+        for k in (i + 1..hi).rev() {
+            T::sub_scaled(bi, u[i * n + k], &done[(k - i - 1) * nr..(k - i) * nr]);
+        }
+        let d = u[i * n + i];
+        bi.iter_mut().for_each(|x| *x /= d);
+    }
+}
+
+/// Rows per block of the blocked real back substitution.
+const BACK_SUBSTITUTION_BLOCK: usize = 32;
 
 #[inline(always)]
 fn load(v: &[f64]) -> f64x4 {
@@ -51,6 +73,30 @@ impl Lane for f64 {
     }
     fn add_scaled(x: &mut [f64], a: f64, y: &[f64]) {
         real_update::<false>(x, a, y);
+    }
+    /// Blocked: each block of [`BACK_SUBSTITUTION_BLOCK`] rows is solved by rows, then its terms
+    /// are taken off all the rows above at once by one matrix product (nalgebra's `gemm`, which
+    /// uses the vector units the machine has). The row-major buffers are the column-major
+    /// transposes, so `Bᵀ[:, ..lo] −= Xᵀ[:, lo..hi] · Uᵀ[lo..hi, ..lo]`.
+    fn back_substitute(u: &[f64], n: usize, b: &mut [f64], nr: usize) {
+        let block = BACK_SUBSTITUTION_BLOCK;
+        if n < 2 * block || nr < 4 {
+            back_substitute_rows(u, n, b, nr, 0, n);
+            return;
+        }
+        let ut = nalgebra::DMatrixView::from_slice(u, n, n);
+        let mut hi = n;
+        while hi > 0 {
+            let lo = hi.saturating_sub(block);
+            back_substitute_rows(u, n, b, nr, lo, hi);
+            if lo > 0 {
+                let (top, rest) = b.split_at_mut(lo * nr);
+                let xt = nalgebra::DMatrixView::from_slice(&rest[..(hi - lo) * nr], nr, hi - lo);
+                let mut bt = nalgebra::DMatrixViewMut::from_slice(top, nr, lo);
+                bt.gemm(-1.0, &xt, &ut.view((lo, 0), (hi - lo, lo)), 1.0);
+            }
+            hi = lo;
+        }
     }
 }
 
@@ -184,16 +230,7 @@ impl<T: Lane> BasisSolver<T> {
         if n > 0 && m[n * n - 1].modulus() <= tiny {
             return false;
         }
-        // Row i: x_i = (b_i − Σ_{k>i} m_ik x_k) / m_ii, the subtractions in decreasing k.
-        for i in (0..n).rev() {
-            let (head, done) = b.split_at_mut((i + 1) * nr);
-            let bi = &mut head[i * nr..];
-            for k in (i + 1..n).rev() {
-                T::sub_scaled(bi, m[i * n + k], &done[(k - i - 1) * nr..(k - i) * nr]);
-            }
-            let d = m[i * n + i];
-            bi.iter_mut().for_each(|x| *x /= d);
-        }
+        T::back_substitute(m, n, b, nr);
         b.iter().all(|v| v.real().is_finite() && v.imaginary().is_finite())
     }
 
@@ -350,6 +387,43 @@ fn null_space_svd<T: ComplexField<RealField = f64> + Copy>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The blocked real back substitution (matrix products for the rows above each block) solves
+    /// the same system as the row-by-row one, to rounding, on sizes with a partial last block.
+    #[test]
+    fn blocked_back_substitution_solves_the_triangular_system() {
+        let v = |k: usize| ((k as f64) * 0.618034 + 0.3).sin();
+        for &(n, nr) in &[(64usize, 4usize), (100, 7), (150, 60), (70, 3)] {
+            // Well-conditioned upper triangle: unit-size diagonal, small strict upper part.
+            let u: Vec<f64> = (0..n * n)
+                .map(|k| {
+                    let (i, j) = (k / n, k % n);
+                    if i == j {
+                        2.0 + v(k)
+                    } else if j > i {
+                        0.3 * v(k) / (n as f64).sqrt()
+                    } else {
+                        f64::NAN // never read
+                    }
+                })
+                .collect();
+            let b0: Vec<f64> = (0..n * nr).map(|k| v(7 * k + 1)).collect();
+            let mut blocked = b0.clone();
+            f64::back_substitute(&u, n, &mut blocked, nr);
+            let mut rows = b0.clone();
+            back_substitute_rows(&u, n, &mut rows, nr, 0, n);
+            let scale = rows.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            let diff = blocked.iter().zip(&rows).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(diff <= 1e-13 * scale, "n = {n}, nr = {nr}: {diff:e} vs {scale:e}");
+            // And it is a solution: U X = B0.
+            for i in 0..n {
+                for c in 0..nr {
+                    let ux: f64 = (i..n).map(|k| u[i * n + k] * blocked[k * nr + c]).sum();
+                    assert!((ux - b0[i * nr + c]).abs() <= 1e-12, "residual at ({i}, {c})");
+                }
+            }
+        }
+    }
 
     /// The vector row operations round every entry exactly as the plain loops do, at every
     /// length (whole vectors and remainders).
