@@ -841,8 +841,6 @@ fn analyze_pair(
     } else {
         (original.0, original.1, None)
     };
-    // One Hessenberg form serves the Kalman singular values and the PBH test of every mode.
-    let form = linalg::pbh::PbhForm::new(a, c)?;
     let stability_tolerance = opts.stability_tolerance.unwrap_or_else(|| {
         linalg::scaled_frobenius(DEFAULT_RELATIVE_TOLERANCE, a.iter()).max(DEFAULT_RELATIVE_TOLERANCE)
     });
@@ -856,19 +854,23 @@ fn analyze_pair(
         Some(_) => (1.0, 1.0),
         None => (unit_scale(a), unit_scale(c)),
     };
-    // The Kalman singular values, the PBH test and the staircase are independent of each other:
-    // from `PARALLEL_ANALYSIS_STATES` states on they run side by side (the PBH test splits its
-    // modes further). Each is computed exactly as on its own, and the errors are reported in the
-    // same order as one after the other.
-    let kalman = || kalman_singular_values(a, c, Some(&form));
-    let pbh = || pbh_modes_of(&form, a, c, domain, opts.pbh_tolerance, effective_margin);
+    // The staircase is independent of the rest, and so are the Kalman singular values and the
+    // PBH test once their shared Hessenberg form exists: from `PARALLEL_ANALYSIS_STATES` states
+    // on, the staircase runs beside the Hessenberg reduction and the other two beside each
+    // other (the PBH test splits its modes further). Each is computed exactly as on its own, and
+    // the errors are reported in the same order as one after the other.
+    let parallel = n >= PARALLEL_ANALYSIS_STATES;
     let stair =
         || staircase(&(a.transpose() * alpha), &(c.transpose() * gamma), opts.staircase_tolerance, false);
-    let (kalman, (modes, stair)) = if n >= PARALLEL_ANALYSIS_STATES {
-        rayon::join(kalman, || rayon::join(pbh, stair))
-    } else {
-        (kalman(), (pbh(), stair()))
+    let rest = || -> Result<_> {
+        // One Hessenberg form serves the Kalman singular values and the PBH test of every mode.
+        let form = linalg::pbh::PbhForm::new(a, c)?;
+        let kalman = || kalman_singular_values(a, c, Some(&form));
+        let pbh = || pbh_modes_of(&form, a, c, domain, opts.pbh_tolerance, effective_margin);
+        Ok(if parallel { rayon::join(kalman, pbh) } else { (kalman(), pbh()) })
     };
+    let (stair, rest) = if parallel { rayon::join(stair, rest) } else { (stair(), rest()) };
+    let (kalman, modes) = rest?;
     let (kalman_sv, kalman_time_scale) = kalman?;
     let matrix_rank = rank_report_of(kalman_sv, n * c.nrows(), n, n, opts.rank_tolerance)?;
     let modes = modes?;
@@ -1331,5 +1333,60 @@ mod staircase_tests {
             assert!((&tz * &b - &s.io).amax() < 1e-13, "n {n} m {m}");
             assert_eq!(s.order, n);
         }
+    }
+}
+
+#[cfg(test)]
+mod parallel_tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// From `PARALLEL_ANALYSIS_STATES` states on the three parts run side by side: the report
+    /// still finds planted unobservable modes, and its PBH margins are bit for bit those of the
+    /// PBH test run on its own.
+    #[test]
+    fn the_parallel_analysis_finds_planted_modes_and_matches_the_parts() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1416);
+        let (no, nu, p) = (PARALLEL_ANALYSIS_STATES + 9, 3, 12);
+        let n = no + nu;
+        let mut t = DMatrix::<f64>::zeros(n, n);
+        for i in 0..n {
+            for j in 0..n {
+                if !(i < no && j >= no) {
+                    t[(i, j)] = rng.gen_range(-1.0..1.0) / (n as f64).sqrt();
+                }
+            }
+        }
+        let planted = [-3.0, -4.0, 2.5];
+        let mut au = DMatrix::<f64>::zeros(nu, nu);
+        for (k, &l) in planted.iter().enumerate() {
+            au[(k, k)] = l;
+        }
+        t.view_mut((no, no), (nu, nu)).copy_from(&au);
+        let mut c = DMatrix::<f64>::zeros(p, n);
+        for i in 0..p {
+            for j in 0..no {
+                c[(i, j)] = rng.gen_range(-1.0..1.0);
+            }
+        }
+        let q = DMatrix::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0)).qr().q();
+        let (a, c) = (&q * &t * q.transpose(), &c * q.transpose());
+        let sys =
+            ContinuousStateSpace::new(a.clone(), DMatrix::from_element(n, 1, 1.0), c.clone(), None).unwrap();
+        let r = observability(&sys, &AnalysisOptions::default()).unwrap();
+        assert_eq!(r.states, n);
+        assert_eq!(r.staircase_order, no);
+        assert!(!r.holds && !r.weakly_holds);
+        for &l in &planted {
+            let z = Complex::new(l, 0.0);
+            assert!(r.hidden_modes.iter().any(|h| (h - z).norm() < 1e-8), "{l} not hidden");
+            let mode = r.modes.iter().find(|m| (m.eigenvalue - z).norm() < 1e-8).unwrap();
+            assert_eq!(mode.verdict, ModeVerdict::Lost, "{mode:?}");
+        }
+        assert!(r.state_scaling.is_none());
+        let margin = r.stability_margin + r.stability_tolerance;
+        let alone = pbh_modes(&a, &c, TimeDomain::Continuous, None, margin).unwrap();
+        let bits = |m: &[ModeReport]| m.iter().map(|m| m.sigma_min.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&r.modes), bits(&alone));
     }
 }
