@@ -7,7 +7,8 @@
 //! (axes alternating z and y, 0.1 m apart, 1 kg links, damping 0.1), at `q_i = 0.3 sin i`.
 //!
 //! Run: `cargo run --release -p luenberger-robot --example time_linearize_chain -- [LINKS...]`
-//! (default 10 30 100 300 1000). With `--once LINKS` it makes one whole call and exits, for a
+//! (default 10 30 100 300 1000; `--json`: one JSON record per size instead of the table, for
+//! `tools/bench_scaling.py`). With `--once LINKS` it makes one whole call and exits, for a
 //! peak-memory measurement (`/usr/bin/time -v`). With `--dense LINKS` it times, once, the dense
 //! derivatives `aba_derivatives` (CRBA, Cholesky inverse, two `n × n` products: what
 //! `linearize` ran before the `O(n²)` path) on the same chain, the first call and then the
@@ -112,15 +113,19 @@ fn main() {
         );
         return;
     }
-    let sizes: Vec<usize> = if args.is_empty() {
+    let json = args.iter().any(|a| a == "--json");
+    let counts: Vec<&String> = args.iter().filter(|a| *a != "--json").collect();
+    let sizes: Vec<usize> = if counts.is_empty() {
         vec![10, 30, 100, 300, 1000]
     } else {
-        args.iter().map(|s| s.parse().expect("link counts")).collect()
+        counts.iter().map(|s| s.parse().expect("link counts")).collect()
     };
     let mut rows: Vec<(usize, [f64; 3])> = Vec::new();
-    println!(
-        "links  states   load: best, CPU/run   linearize: best, CPU/run   whole call: best, CPU/run  (ms)"
-    );
+    if !json {
+        println!(
+            "links  states   load: best, CPU/run   linearize: best, CPU/run   whole call: best, CPU/run  (ms)"
+        );
+    }
     for &links in &sizes {
         let urdf = chain_urdf(links);
         let model = load_urdf(&urdf, &ModelOptions::default()).expect("the chain loads");
@@ -136,6 +141,20 @@ fn main() {
         let whole = time(3, || {
             std::hint::black_box(whole_call(&urdf));
         });
+        if json {
+            println!(
+                "{{\"links\": {links}, \"states\": {}, \"load_s\": {}, \"load_cpu_s\": {}, \"linearize_s\": {}, \
+                 \"linearize_cpu_s\": {}, \"whole_s\": {}, \"whole_cpu_s\": {}}}",
+                2 * links,
+                load.0,
+                load.1,
+                lin.0,
+                lin.1,
+                whole.0,
+                whole.1
+            );
+            continue;
+        }
         println!(
             "{links:5}  {:6}   {:9.3}, {:9.3}   {:9.3}, {:9.3}   {:9.3}, {:9.3}",
             2 * links,
@@ -147,6 +166,9 @@ fn main() {
             whole.1 * 1e3
         );
         rows.push((links, [load.1, lin.1, whole.1]));
+    }
+    if json {
+        return;
     }
     for w in rows.windows(2) {
         let (a, b) = (&w[0], &w[1]);
