@@ -136,6 +136,25 @@ pub fn place<'py>(
     Ok(PlacementResult::new(py, &gain, report, dt, None))
 }
 
+/// `place(A, B, poles)` with the default options and no `dt`, for the Python wrapper's fast path:
+/// `None` (and nothing done) unless `A` and `B` are float64 matrices and `poles` a complex128
+/// vector, in which case the wrapper takes its general path. The type tests are numpy's own,
+/// so the common call pays for them once, here.
+#[pyfunction]
+pub fn place_default<'py>(
+    py: Python<'py>,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+    poles_: &Bound<'py, PyAny>,
+) -> PyResult<Option<PlacementResult>> {
+    let (Ok(a), Ok(b), Ok(p)) =
+        (a.cast::<PyArray2<f64>>(), b.cast::<PyArray2<f64>>(), poles_.cast::<PyArray1<Complex64>>())
+    else {
+        return Ok(None);
+    };
+    place(py, a.clone(), b.clone(), p.clone(), "auto", None, None, None, None, false).map(Some)
+}
+
 /// `luenberger::state_feedback` on the continuous model (A, B) without building the model: the
 /// gain and report of `luenberger::place`, with the warning for requested poles that are not
 /// stable in continuous time.

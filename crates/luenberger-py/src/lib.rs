@@ -218,6 +218,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::joint_model, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::second_order_model, m)?)?;
     m.add_function(wrap_pyfunction!(design::place, m)?)?;
+    m.add_function(wrap_pyfunction!(design::place_default, m)?)?;
     m.add_class::<RuntimeObserver>()?;
     m.add_function(wrap_pyfunction!(robot::linearize_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(design::observer_gain, m)?)?;

@@ -57,7 +57,6 @@ from ._normalize import count as _count
 from ._normalize import indices as _indices
 from ._normalize import nonnegative_int as _nonnegative_int
 from ._normalize import matrix, names as _names, optional_matrix, poles as _poles, real as _real
-from ._normalize import _COMPLEX128, _FLOAT64
 from ._normalize import string as _string
 from ._normalize import vector
 
@@ -482,14 +481,14 @@ def place(A, B, poles=None, method: str = "auto", *, maxiter: Optional[int] = No
     >>> sorted(np.round(np.linalg.eigvals(A - B @ r).real, 12).tolist())
     [-2.0, -1.0]
     """
-    if (type(A) is np.ndarray and type(B) is np.ndarray and type(poles) is np.ndarray
-            and A.ndim == 2 and B.ndim == 2 and poles.ndim == 1
-            and A.dtype is _FLOAT64 and B.dtype is _FLOAT64 and poles.dtype is _COMPLEX128
-            and type(method) is str and method == "auto" and maxiter is None and rtol is None and alpha is None
+    if (type(method) is str and method == "auto" and maxiter is None and rtol is None and alpha is None
             and dt is _UNSET and not removed):
-        # The common call, place(A, B, poles) with float64 / complex128 arrays: nothing to convert
-        # or check here (the core validates shapes and values), so the checks below are skipped.
-        return _core.place(A, B, poles, "auto", None, None, None, None, False)
+        # The common call, place(A, B, poles) with float64 / complex128 arrays: the core tests
+        # the types and, if they fit, designs at once (it validates shapes and values, so the
+        # errors are the same); otherwise it returns None and the general path below converts.
+        r = _core.place_default(A, B, poles)
+        if r is not None:
+            return r
     _no_extra("place", removed)
     sys = _system(A)
     if sys is not None:
