@@ -29,6 +29,7 @@ import scipy  # noqa: E402
 from scipy import signal  # noqa: E402
 
 import luenberger  # noqa: E402
+from chain_urdf import chain_urdf  # noqa: E402
 
 
 def case(n, m, seed):
@@ -49,22 +50,6 @@ def quality(A, B, K, poles):
     w, X = np.linalg.eig(A - B @ K)
     err = max(min(abs(w - p)) / max(1.0, abs(p)) for p in poles)
     return err, np.linalg.cond(X)
-
-
-def chain_urdf(links: int) -> str:
-    """A serial chain of `links` revolute joints (axes alternating z, y), 0.1 m apart, 1 kg links."""
-    parts = ['<robot name="chain">', '<link name="base"/>']
-    parent = "base"
-    for i in range(1, links + 1):
-        axis = "0 0 1" if i % 2 else "0 1 0"
-        parts.append(f'<link name="l{i}"><inertial><origin xyz="0 0 0.05"/><mass value="1"/>'
-                     f'<inertia ixx="0.01" iyy="0.01" izz="0.005" ixy="0" ixz="0" iyz="0"/></inertial></link>')
-        parts.append(f'<joint name="j{i}" type="revolute"><parent link="{parent}"/><child link="l{i}"/>'
-                     f'<origin xyz="0 0 0.1"/><axis xyz="{axis}"/>'
-                     f'<limit lower="-3" upper="3" effort="100" velocity="10"/><dynamics damping="0.1"/></joint>')
-        parent = f"l{i}"
-    parts.append("</robot>")
-    return "\n".join(parts)
 
 
 def interleaved(python_call, rust_call, calls, rounds):

@@ -51,6 +51,8 @@ import time
 
 import numpy as np
 
+from chain_urdf import chain_urdf
+
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 
 
@@ -60,23 +62,6 @@ def problem(n, m, rng):
     c = rng.standard_normal((m, n))
     poles = np.array([-1.0 - k / n for k in range(n)])
     return a, b, c, poles
-
-
-def chain_urdf(links):
-    """The serial chain of crates/luenberger-robot/examples/time_linearize_chain.rs (and of
-    tools/bench_python.py): axes alternating z and y, 0.1 m apart, 1 kg links, damping 0.1."""
-    parts = ['<robot name="chain">', '<link name="base"/>']
-    parent = "base"
-    for i in range(1, links + 1):
-        axis = "0 0 1" if i % 2 == 1 else "0 1 0"
-        parts.append(f'<link name="l{i}"><inertial><origin xyz="0 0 0.05"/><mass value="1"/>'
-                     f'<inertia ixx="0.01" iyy="0.01" izz="0.005" ixy="0" ixz="0" iyz="0"/></inertial></link>')
-        parts.append(f'<joint name="j{i}" type="revolute"><parent link="{parent}"/><child link="l{i}"/>'
-                     f'<origin xyz="0 0 0.1"/><axis xyz="{axis}"/>'
-                     f'<limit lower="-3" upper="3" effort="100" velocity="10"/><dynamics damping="0.1"/></joint>')
-        parent = f"l{i}"
-    parts.append("</robot>")
-    return "\n".join(parts)
 
 
 def pinocchio_linearize(links, repeats=3):

@@ -20,12 +20,11 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 # Linux keeps a process's peak RSS across fork and exec, so this parent stays small: the chain is
-# written by a child that imports bench_python (and with it scipy), and the measuring children
-# start from here.
+# written by a child (tools/chain_urdf.py), and the measuring children start from here.
 WRITE = r"""
 import sys
 sys.path.insert(0, sys.argv[1])
-from bench_python import chain_urdf
+from chain_urdf import chain_urdf
 open(sys.argv[2], "w").write(chain_urdf(int(sys.argv[3])))
 """
 CHILD = r"""
