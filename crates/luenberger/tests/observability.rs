@@ -159,6 +159,66 @@ fn slicot_ab01od_staircase_block_sizes() {
     assert!(s.io.rows(2, 3).amax() == 0.0);
 }
 
+/// Few outputs and hidden modes larger than the visible part: the staircase's rank decisions
+/// amplify the rounding-level coupling of the hidden part at every step (about |λ| over the
+/// step's singular values) until it passes the tolerance, and the staircase calls the pair
+/// observable (order 20 here). PBH finds the three planted modes at the rounding level; it bounds
+/// the distance to an unobservable pair, so its verdict is used: not observable, not detectable
+/// (2.5 is unstable), and the disagreement is reported.
+#[test]
+fn pbh_lost_modes_overrule_a_staircase_that_missed_them() {
+    let (no, nu, p) = (17, 3, 2);
+    let n = no + nu;
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut t = DMatrix::<f64>::zeros(n, n);
+    for i in 0..n {
+        for j in 0..n {
+            if !(i < no && j >= no) {
+                t[(i, j)] = rng.gen_range(-1.0..1.0) / (n as f64).sqrt();
+            }
+        }
+    }
+    let planted = [-3.0, -4.0, 2.5];
+    let mut au = DMatrix::<f64>::zeros(nu, nu);
+    for (k, &l) in planted.iter().enumerate() {
+        au[(k, k)] = l;
+    }
+    t.view_mut((no, no), (nu, nu)).copy_from(&au);
+    let mut c = DMatrix::<f64>::zeros(p, n);
+    for i in 0..p {
+        for j in 0..no {
+            c[(i, j)] = rng.gen_range(-1.0..1.0);
+        }
+    }
+    // Unrotated, the staircase finds the hidden part exactly.
+    assert_eq!(staircase_observability(&t, &c, None).unwrap().order, no);
+    let q = DMatrix::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0)).qr().q();
+    let (a, c) = (&q * &t * q.transpose(), &c * q.transpose());
+    let sys =
+        ContinuousStateSpace::new(a.clone(), DMatrix::from_element(n, 1, 1.0), c.clone(), None).unwrap();
+    let r = observability(&sys, &AnalysisOptions::default()).unwrap();
+    // The case this test is about: the staircase misses the hidden part.
+    assert!(r.staircase_order > no, "{r:?}");
+    for &l in &planted {
+        let mode = r.modes.iter().find(|m| (m.eigenvalue - Complex::new(l, 0.0)).norm() < 1e-8).unwrap();
+        assert_eq!(mode.verdict, ModeVerdict::Lost, "{mode:?}");
+        assert!(mode.sigma_min < 1e-12, "{mode:?}");
+    }
+    assert!(!r.holds && !r.weakly_holds, "{r:?}");
+    assert_eq!(r.offending_modes.len(), 1, "{:?}", r.offending_modes);
+    assert!((r.offending_modes[0] - Complex::new(2.5, 0.0)).norm() < 1e-8);
+    assert_eq!(r.status, AnalysisStatus::Ambiguous);
+    let w = r.warnings.iter().find(|w| matches!(w, AnalysisWarning::PbhDisagreement { .. })).unwrap();
+    assert!(w.to_string().contains("the PBH verdict is used"), "{w}");
+    // The dual: controllability of (Aᵀ, Cᵀ) says the same.
+    let dual =
+        ContinuousStateSpace::new(a.transpose(), c.transpose(), DMatrix::from_element(1, n, 1.0), None)
+            .unwrap();
+    let r = controllability(&dual, &AnalysisOptions::default()).unwrap();
+    assert!(!r.holds && !r.weakly_holds, "{r:?}");
+    assert_eq!(r.offending_modes.len(), 1, "{:?}", r.offending_modes);
+}
+
 #[test]
 fn planted_unobservable_modes_are_found_and_classified() {
     // Build (A, C) = similarity of [[Ao, 0], [A21, Au]], [Co, 0]: the modes of Au are unobservable.

@@ -283,6 +283,10 @@ pub const BALANCE_IMPROVEMENT: f64 = 0.95;
 /// staircase verdict (decided on the pair scaled to unit size) is.
 pub const PBH_SCALE_EXPONENT: i32 = 10;
 
+/// Two eigenvalues closer than this (relative to `1 + |λ|`) are one mode when the PBH test's lost
+/// unstable modes join the staircase's offending ones.
+const PBH_SAME_MODE: f64 = 1e-8;
+
 /// Diagonal state scaling `d` (powers of two) that balances the pair `(A, C)` in the manner of
 /// SLICOT `TB01ID` / LAPACK `gebal`: for each state the norm of its column of `[A; C]` and of its row
 /// of `A` (diagonal excluded) are brought within a factor of two of each other. The balanced pair
@@ -675,17 +679,22 @@ pub struct PairReport {
     /// PBH test at every eigenvalue.
     pub modes: Vec<ModeReport>,
     /// Observable / controllable: the staircase decomposition finds no hidden part
-    /// (`staircase_order == states`).
+    /// (`staircase_order == states`), and the PBH test marks no mode lost beyond the staircase's
+    /// hidden part. A mode PBH marks lost bounds the distance to a pair without the property, so
+    /// it overrules the staircase, except when the output is scaled far from `A` (the
+    /// [`AnalysisWarning::PbhDisagreement`] then carries `output_scale`: PBH depends on units).
     pub holds: bool,
     /// Dimension of the observable (controllable) part found by the staircase decomposition.
     pub staircase_order: usize,
     /// Detectable / stabilizable: every eigenvalue of the unobservable (uncontrollable) part of the
-    /// staircase form is stable with `stability_margin`.
+    /// staircase form is stable with `stability_margin`, and so is every mode the PBH test marks
+    /// lost when it overrules the staircase (see `holds`).
     pub weakly_holds: bool,
     /// Eigenvalues of the unobservable (uncontrollable) part of the staircase form.
     pub hidden_modes: Vec<Complex<f64>>,
     /// Hidden modes that violate the stability requirement (they make the pair undetectable /
-    /// unstabilizable).
+    /// unstabilizable): the staircase's, and the PBH test's lost unstable modes when it overrules
+    /// the staircase (see `holds`).
     pub offending_modes: Vec<Complex<f64>>,
     /// The margin used.
     pub stability_margin: f64,
@@ -889,11 +898,36 @@ fn analyze_pair(
     } else {
         Vec::new()
     };
-    let offending_modes: Vec<_> = hidden_modes
+    let mut offending_modes: Vec<_> = hidden_modes
         .iter()
         .copied()
         .filter(|&l| !domain.is_stable_with_margin(l, effective_margin))
         .collect();
+    let lost = modes.iter().filter(|m| m.verdict == ModeVerdict::Lost).count();
+    // PBH compares the size of C with that of λI − A; the staircase decides scale-free.
+    let output_scale = {
+        let ratio = linalg::frobenius(c.iter()) / linalg::frobenius(a.iter());
+        (ratio.is_finite() && ratio > 0.0 && ratio.log2().abs() > f64::from(PBH_SCALE_EXPONENT))
+            .then_some(ratio)
+    };
+    // A PBH singular value at an eigenvalue bounds the distance to a pair that loses the
+    // property, so a mode PBH marks lost is a certificate; the staircase's rank decisions are
+    // not: a hidden mode larger than the visible part's chain is amplified at every step (by
+    // about |λ| over the step's singular values), so with few outputs its rounding-level
+    // coupling can pass the tolerance after a few steps. When PBH loses more modes than the
+    // staircase hides, and the output is not scaled far from A (PBH then depends on the units),
+    // the property does not hold, and PBH's unstable lost modes are offending ones.
+    let pbh_veto = lost > n - order && output_scale.is_none();
+    if pbh_veto {
+        let seen = |z: Complex<f64>, list: &[Complex<f64>]| {
+            list.iter().any(|h| (h - z).norm() <= PBH_SAME_MODE * (1.0 + z.norm()))
+        };
+        for m in modes.iter().filter(|m| m.verdict == ModeVerdict::Lost && !m.stable) {
+            if !seen(m.eigenvalue, &offending_modes) {
+                offending_modes.push(m.eigenvalue);
+            }
+        }
+    }
     let min_mode_sigma = modes.iter().map(|m| m.sigma_min).fold(f64::INFINITY, f64::min);
     let mut warnings = Vec::new();
     if let Some(d) = &state_scaling {
@@ -912,13 +946,7 @@ fn analyze_pair(
             staircase_order: order,
         });
     }
-    let lost = modes.iter().filter(|m| m.verdict == ModeVerdict::Lost).count();
     if lost != n - order {
-        // PBH compares the size of C with that of λI − A; the staircase decides scale-free.
-        let ratio = linalg::frobenius(c.iter()) / linalg::frobenius(a.iter());
-        let output_scale =
-            (ratio.is_finite() && ratio > 0.0 && ratio.log2().abs() > f64::from(PBH_SCALE_EXPONENT))
-                .then_some(ratio);
         warnings.push(AnalysisWarning::PbhDisagreement {
             property,
             pbh_lost: lost,
@@ -933,7 +961,7 @@ fn analyze_pair(
         property,
         domain,
         states: n,
-        holds: order == n,
+        holds: order == n && !pbh_veto,
         matrix_rank,
         modes,
         staircase_order: order,

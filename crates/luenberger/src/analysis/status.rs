@@ -45,9 +45,12 @@ pub enum AnalysisWarning {
         /// Dimension of the observable (controllable) part of the staircase form.
         staircase_order: usize,
     },
-    /// The PBH test and the staircase decomposition (whose verdict is used) count different
-    /// numbers of lost modes: repeated or nearly repeated eigenvalues make the PBH count
-    /// ambiguous, or the output is scaled far from the state matrix (`output_scale`).
+    /// The PBH test and the staircase decomposition count different numbers of lost modes.
+    /// PBH losing more: the staircase's rank decisions let a rounding-level coupling through (a
+    /// hidden mode larger than the visible part is amplified at every step), and the PBH
+    /// verdict is used, unless the output is scaled far from the state matrix (`output_scale`:
+    /// PBH then depends on units, and the staircase verdict is used). PBH losing fewer:
+    /// repeated or nearly repeated eigenvalues make the PBH count ambiguous.
     PbhDisagreement {
         /// Observability or controllability.
         property: Property,
@@ -110,6 +113,10 @@ impl fmt::Display for AnalysisWarning {
                     Some(ratio) => write!(
                         f,
                         "the PBH singular values compare C with λI − A and ‖C‖/‖A‖ = {ratio:.1e}, so they depend on the units of the output; the staircase decides on the pair scaled to unit size)"
+                    ),
+                    None if pbh_lost > staircase_hidden => write!(
+                        f,
+                        "a PBH singular value bounds the distance to a pair without the property, and the staircase's rank decisions can miss a lost mode when a hidden mode outgrows the visible part: the PBH verdict is used)"
                     ),
                     None => write!(f, "repeated or nearly repeated eigenvalues make PBH counting ambiguous)"),
                 }
