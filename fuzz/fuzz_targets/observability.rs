@@ -3,7 +3,9 @@
 //! otherwise a typed error. `ctrb`/`obsv` either return finite matrices or an error.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use luenberger::analysis::{controllability, ctrb, observability, obsv, AnalysisOptions, PairReport};
+use luenberger::analysis::{
+    controllability, ctrb, observability, obsv, AnalysisOptions, AnalysisWarning, PairReport,
+};
 use luenberger::{ContinuousStateSpace, DiscreteStateSpace, StateSpace};
 use luenberger_fuzz::{dim, Entry, MatrixSpec};
 
@@ -19,7 +21,15 @@ struct Input {
 fn check(r: &PairReport, n: usize) {
     assert_eq!(r.states, n);
     assert!(r.staircase_order <= n, "{r:?}");
-    assert_eq!(r.holds, r.staircase_order == n, "{r:?}");
+    // The staircase decides, except that PBH losing more modes than it hides overrules it when
+    // the output is not scaled far from A (the warning says which).
+    assert!(!r.holds || r.staircase_order == n, "{r:?}");
+    if !r.holds && r.staircase_order == n {
+        let vetoed = r.warnings.iter().any(|w| {
+            matches!(w, AnalysisWarning::PbhDisagreement { output_scale: None, pbh_lost, .. } if *pbh_lost > 0)
+        });
+        assert!(vetoed, "{r:?}");
+    }
     assert_eq!(r.hidden_modes.len(), n - r.staircase_order, "{r:?}");
     assert_eq!(r.modes.len(), n, "{r:?}");
     assert!(!r.weakly_holds || r.offending_modes.is_empty(), "{r:?}");

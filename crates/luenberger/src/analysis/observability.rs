@@ -905,10 +905,13 @@ fn analyze_pair(
         .collect();
     let lost = modes.iter().filter(|m| m.verdict == ModeVerdict::Lost).count();
     // PBH compares the size of C with that of λI − A; the staircase decides scale-free.
+    // A ratio that underflows to 0 or overflows (entries near the ends of f64) is as far out.
     let output_scale = {
-        let ratio = linalg::frobenius(c.iter()) / linalg::frobenius(a.iter());
-        (ratio.is_finite() && ratio > 0.0 && ratio.log2().abs() > f64::from(PBH_SCALE_EXPONENT))
-            .then_some(ratio)
+        let (fc, fa) = (linalg::frobenius(c.iter()), linalg::frobenius(a.iter()));
+        let ratio = fc / fa;
+        let comparable =
+            ratio.is_finite() && ratio > 0.0 && ratio.log2().abs() <= f64::from(PBH_SCALE_EXPONENT);
+        (fc > 0.0 && fa > 0.0 && !comparable).then_some(ratio)
     };
     // A PBH singular value at an eigenvalue bounds the distance to a pair that loses the
     // property, so a mode PBH marks lost is a certificate; the staircase's rank decisions are
