@@ -159,26 +159,26 @@ fn slicot_ab01od_staircase_block_sizes() {
     assert!(s.io.rows(2, 3).amax() == 0.0);
 }
 
-/// Few outputs and hidden modes larger than the visible part: the staircase's rank decisions
-/// amplify the rounding-level coupling of the hidden part at every step (about |λ| over the
-/// step's singular values) until it passes the tolerance, and the staircase calls the pair
-/// observable (order 20 here). PBH finds the three planted modes at the rounding level; it bounds
-/// the distance to an unobservable pair, so its verdict is used: not observable, not detectable
-/// (2.5 is unstable), and the disagreement is reported.
-#[test]
-fn pbh_lost_modes_overrule_a_staircase_that_missed_them() {
-    let (no, nu, p) = (17, 3, 2);
+/// A pair with planted unobservable modes: `T = [[T_o, 0], [T_21, diag(planted)]]` (entries
+/// uniform in ±`scale`), `C = [C_o, 0]` (±1), and the same pair after a random orthogonal
+/// similarity `Q`. Returns `(T, C, Q T Qᵀ, C Qᵀ)`.
+fn planted_pair(
+    rng: &mut ChaCha8Rng,
+    no: usize,
+    p: usize,
+    planted: &[f64],
+    scale: f64,
+) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    let nu = planted.len();
     let n = no + nu;
-    let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut t = DMatrix::<f64>::zeros(n, n);
     for i in 0..n {
         for j in 0..n {
             if !(i < no && j >= no) {
-                t[(i, j)] = rng.gen_range(-1.0..1.0) / (n as f64).sqrt();
+                t[(i, j)] = rng.gen_range(-1.0..1.0) * scale;
             }
         }
     }
-    let planted = [-3.0, -4.0, 2.5];
     let mut au = DMatrix::<f64>::zeros(nu, nu);
     for (k, &l) in planted.iter().enumerate() {
         au[(k, k)] = l;
@@ -190,10 +190,26 @@ fn pbh_lost_modes_overrule_a_staircase_that_missed_them() {
             c[(i, j)] = rng.gen_range(-1.0..1.0);
         }
     }
-    // Unrotated, the staircase finds the hidden part exactly.
-    assert_eq!(staircase_observability(&t, &c, None).unwrap().order, no);
     let q = DMatrix::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0)).qr().q();
-    let (a, c) = (&q * &t * q.transpose(), &c * q.transpose());
+    let (a, cq) = (&q * &t * q.transpose(), &c * q.transpose());
+    (t, c, a, cq)
+}
+
+/// Few outputs and hidden modes larger than the visible part: the staircase's rank decisions
+/// amplify the rounding-level coupling of the hidden part at every step (about |λ| over the
+/// step's singular values) until it passes the tolerance, and the staircase calls the pair
+/// observable (order 20 here). PBH finds the three planted modes at the rounding level; it bounds
+/// the distance to an unobservable pair, so its verdict is used: not observable, not detectable
+/// (2.5 is unstable), and the disagreement is reported.
+#[test]
+fn pbh_lost_modes_overrule_a_staircase_that_missed_them() {
+    let (no, nu, p) = (17, 3, 2);
+    let n = no + nu;
+    let planted = [-3.0, -4.0, 2.5];
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (t, c0, a, c) = planted_pair(&mut rng, no, p, &planted, 1.0 / (n as f64).sqrt());
+    // Unrotated, the staircase finds the hidden part exactly.
+    assert_eq!(staircase_observability(&t, &c0, None).unwrap().order, no);
     let sys =
         ContinuousStateSpace::new(a.clone(), DMatrix::from_element(n, 1, 1.0), c.clone(), None).unwrap();
     let r = observability(&sys, &AnalysisOptions::default()).unwrap();
@@ -228,31 +244,10 @@ fn planted_unobservable_modes_are_found_and_classified() {
         let nu = rng.gen_range(1..3);
         let n = no + nu;
         let p = rng.gen_range(1..3);
-        let mut t = DMatrix::<f64>::zeros(n, n);
-        for i in 0..n {
-            for j in 0..n {
-                if !(i < no && j >= no) {
-                    t[(i, j)] = rng.gen_range(-1.0..1.0);
-                }
-            }
-        }
         // Plant distinct real hidden eigenvalues (stable or not), well away from the others.
         let planted: Vec<f64> =
             (0..nu).map(|k| if trial % 2 == 0 { -3.0 - k as f64 } else { 2.5 + k as f64 }).collect();
-        let mut au = DMatrix::<f64>::zeros(nu, nu);
-        for k in 0..nu {
-            au[(k, k)] = planted[k];
-        }
-        t.view_mut((no, no), (nu, nu)).copy_from(&au);
-        let mut c = DMatrix::<f64>::zeros(p, n);
-        for i in 0..p {
-            for j in 0..no {
-                c[(i, j)] = rng.gen_range(-1.0..1.0);
-            }
-        }
-        let q = DMatrix::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0)).qr().q();
-        let a = &q * &t * q.transpose();
-        let c = &c * q.transpose();
+        let (_, _, a, c) = planted_pair(&mut rng, no, p, &planted, 1.0);
         let sys = ContinuousStateSpace::new(a, DMatrix::from_element(n, 1, 1.0), c, None).unwrap();
         let r = observability(&sys, &AnalysisOptions::default()).unwrap();
         assert!(
