@@ -250,9 +250,21 @@ pub fn eigenvalue_backward_error(m: &DMatrix<f64>, lambda: Complex<f64>, scale: 
     let n = m.nrows();
     let norm = fro(m).max(lambda.norm()).max(scale).max(f64::MIN_POSITIVE);
     // Scale to norm 1 first: the SVD forms squares.
-    let shifted = DMatrix::from_fn(n, n, |i, j| {
+    let mut shifted = DMatrix::from_fn(n, n, |i, j| {
         Complex::new(m[(i, j)] / norm, 0.0) - if i == j { lambda / norm } else { Complex::new(0.0, 0.0) }
     });
+    // Set entries below 2^-200 of the largest to zero, as the library's decomposition guard does
+    // (`linalg::NEGLIGIBLE_EXPONENT`): that moves σ_min by at most n·2^-200 of the largest entry,
+    // far below the bound, and nalgebra's SVD panics on a NaN singular value for such entries even
+    // in a finite matrix (a fuzzed upper bidiagonal `closed − λI`: one diagonal entry 1e-16, the rest
+    // 0, and a superdiagonal of 1e-120).
+    let max_abs = shifted.iter().fold(0.0_f64, |acc, z| acc.max(z.norm()));
+    let negligible = max_abs * 2f64.powi(-200);
+    for z in shifted.iter_mut() {
+        if z.norm() < negligible {
+            *z = Complex::new(0.0, 0.0);
+        }
+    }
     let svd = nalgebra::linalg::SVD::try_new(shifted, false, false, f64::EPSILON, 100 * n.max(1) + 100)?;
     Some(svd.singular_values.iter().copied().fold(f64::INFINITY, f64::min))
 }
