@@ -176,8 +176,8 @@ pub fn linearize(
     let op = OperatingPoint { x: x0, u: tau0, y: y0, drift };
     let equilibrium = op.is_equilibrium();
     let drift_norm_inf = op.drift.amax();
-    let d = zeros(measured_idx.len(), n);
-    let system = ContinuousStateSpace::new(a, b, c, Some(d))?.with_operating_point(op)?;
+    // D = 0: `None` lets the model allocate it zeroed, with no pass over it.
+    let system = ContinuousStateSpace::new(a, b, c, None)?.with_operating_point(op)?;
 
     let names: Vec<String> = model.coordinate_names().into_iter().map(str::to_string).collect();
     let friction = (0..n)

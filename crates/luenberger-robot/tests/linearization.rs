@@ -310,13 +310,21 @@ fn gravity_is_configurable() {
     assert!(g1.amax() > 1.0);
 }
 
-/// A branched tree of 52 joints (a trunk of 4, then three branches of 16 off different trunk
-/// bodies), every fifth joint prismatic, tilted and negative axes: large enough for the O(n²)
-/// linearization (articulated-body solves; smaller models take the dense path), checked against
-/// the dense derivatives `−M⁻¹ ∂τ/∂x` with a Cholesky inverse (themselves checked against
-/// Pinocchio), both dampings, several points.
+/// Branched trees of 52 and 100 joints (a trunk of 4, then three branches of 16 or 32 off
+/// different trunk bodies), every fifth joint prismatic, tilted and negative axes: large enough
+/// for the O(n²) linearization (articulated-body solves; smaller models take the dense path; from
+/// 96 joints its column blocks run on rayon's threads), checked against the dense derivatives
+/// `−M⁻¹ ∂τ/∂x` with a Cholesky inverse (themselves checked against Pinocchio), both dampings,
+/// several points. On the 100-joint tree the threaded result is also the same, bit for bit, as
+/// the one computed on a single thread.
 #[test]
 fn branched_tree_linearization_matches_the_dense_derivatives() {
+    for branch in [16, 32] {
+        branched_tree_case(branch);
+    }
+}
+
+fn branched_tree_case(branch: usize) {
     use luenberger_robot::dynamics::derivatives::aba_derivatives;
     let axes = ["0.3 0.5 0.8", "1 0 0", "0 0 -1", "0 1 0", "0 -0.6 0.8", "-1 0.2 0"];
     let mut urdf = String::from(r#"<robot name="branched"><link name="l0"/>"#);
@@ -338,7 +346,7 @@ fn branched_tree_linearization_matches_the_dense_derivatives() {
     let mut k = 5;
     for root in [4, 2, 3] {
         let mut parent = root;
-        for _ in 0..16 {
+        for _ in 0..branch {
             add(k, parent);
             parent = k;
             k += 1;
@@ -347,7 +355,7 @@ fn branched_tree_linearization_matches_the_dense_derivatives() {
     urdf.push_str("</robot>");
     let model = load_urdf(&urdf, &ModelOptions::default()).unwrap();
     let n = model.dof();
-    assert_eq!(n, 52);
+    assert_eq!(n, 4 + 3 * branch);
     let mut ws = Workspace::new(&model);
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     for _ in 0..3 {
@@ -357,6 +365,9 @@ fn branched_tree_linearization_matches_the_dense_derivatives() {
                 LinearizeOptions { qd0: Some(v.clone()), tau0: Some(tau.clone()), measured: None, damping };
             let lin = linearize(&model, &mut ws, &q, &opts).unwrap();
             let (a, b) = (lin.system.a().clone(), lin.system.b().clone());
+            let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+            let serial = one_thread.install(|| linearize(&model, &mut ws, &q, &opts).unwrap());
+            assert_eq!(serial.system, lin.system, "threaded and single-thread results differ");
             aba_derivatives(&model, &mut ws, &q, &v, &tau, damping).unwrap();
             let pairs = [
                 (a.view((n, 0), (n, n)).into_owned(), ws.dqdd_dq().clone(), "dqdd/dq"),

@@ -27,8 +27,17 @@ pub fn finite(what: &'static str, m: &DMatrix<f64>) -> Result<()> {
 /// against about fourteen for the matrix's element iterator (a 1000-link linearization checks
 /// 9 M entries).
 fn all_finite(s: &[f64]) -> bool {
-    s.chunks(64).all(|block| block.iter().fold(true, |ok, v| ok & v.is_finite()))
+    let serial = |s: &[f64]| s.chunks(64).all(|block| block.iter().fold(true, |ok, v| ok & v.is_finite()));
+    if s.len() < PARALLEL_FINITE_FROM {
+        return serial(s);
+    }
+    // A large matrix is read at memory bandwidth; the threads share it out.
+    use rayon::prelude::*;
+    s.par_chunks(PARALLEL_FINITE_FROM / 4).all(serial)
 }
+
+/// From this many entries (8 MiB) [`all_finite`] reads the slice on rayon's threads.
+const PARALLEL_FINITE_FROM: usize = 1 << 20;
 
 /// Fails with [`Error::NonFinite`] (column 0) at the first NaN or infinite entry of a vector.
 pub fn finite_vector(what: &'static str, v: &DVector<f64>) -> Result<()> {

@@ -21,6 +21,11 @@ use nalgebra::{DMatrix, Vector6};
 /// 8.2 / 22.5 / 60.7 / 198 µs (`time_linearize_chain --dense N`).
 pub(crate) const DENSE_BELOW: usize = 48;
 
+/// From this many coordinates the column blocks of [`linearize_tree`] run on rayon's threads
+/// (when there is more than one): below, a block's three `O(n)` solves are too short for the
+/// hand-off to pay.
+pub(crate) const PARALLEL_FROM: usize = 96;
+
 /// The tree's shape as the passes below read it.
 struct Tree {
     /// Children of joint `k`: `children[start[k]..start[k + 1]]`.
@@ -209,10 +214,19 @@ struct Terms<'a> {
 
 /// Scratch of [`solve_columns`]: per joint the lanes of `w` (backward), `a` (forward) and of the
 /// right-hand side as the backward pass leaves it.
+/// One block's columns of `∂q̈/∂q` and `∂q̈/∂q̇` (in `A`) and of `M⁻¹` (in `B`), with its index.
+type BlockColumns<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]));
+
 struct Scratch {
     w: Vec<LaneVector>,
     a: Vec<LaneVector>,
     x: Vec<Lanes>,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Self {
+        Scratch { w: vec![ZERO_LANES; n], a: vec![ZERO_LANES; n], x: vec![[0.0; LANES]; n] }
+    }
 }
 
 /// `Σ_r c_r v_r` per lane.
@@ -423,8 +437,7 @@ pub(crate) fn linearize_tree(
         .collect();
     kinematics(model, ws);
     factor(model, ws)?;
-    let mut scratch =
-        Scratch { w: vec![[[0.0; LANES]; 6]; n], a: vec![[[0.0; LANES]; 6]; n], x: vec![[0.0; LANES]; n] };
+    let mut scratch = Scratch::new(n);
     // q̈ = M⁻¹ (τ − b(q, q̇) − D q̇): the old lane solve on one column.
     ws.at.fill(0.0);
     rnea_in_place(model, ws, &base_acceleration(model));
@@ -443,9 +456,6 @@ pub(crate) fn linearize_tree(
     rnea_derivative_terms(model, ws);
     let ld = 2 * n;
     let (left, right) = a.as_mut_slice().split_at_mut(n * ld);
-    for i in 0..n {
-        right[i * ld + i] = 1.0;
-    }
     let bs = b.as_mut_slice();
     let (s6, u6) = (arrays(&ws.s), arrays(&ws.u_vec));
     let (row_r, row_s) = (arrays(&ws.row_r), arrays(&ws.row_s));
@@ -459,13 +469,34 @@ pub(crate) fn linearize_tree(
         row_s: &row_s,
         viscous: &viscous,
     };
-    let mut finite = qdd.iter().all(|v| v.is_finite());
-    let blocks = left.chunks_mut(LANES * ld).zip(right.chunks_mut(LANES * ld)).zip(bs.chunks_mut(LANES * ld));
-    for (g, ((bq, bv), bb)) in blocks.enumerate() {
+    // One block: the LANES columns g·LANES.. of ∂q̈/∂q, of ∂q̈/∂q̇ (with the identity above it in
+    // A) and of M⁻¹.
+    let block = |scratch: &mut Scratch, (g, ((bq, bv), bb)): BlockColumns<'_>| {
+        for (c, col) in bv.chunks_mut(ld).enumerate() {
+            col[g * LANES + c] = 1.0;
+        }
+        let mut finite = true;
         for (blk, rhs) in [(bq, Rhs::Position), (bv, Rhs::Velocity), (bb, Rhs::Unit)] {
             let mut out: Vec<&mut [f64]> = blk.chunks_mut(ld).map(|c| &mut c[n..]).collect();
-            finite &= solve_columns(&f, &t, rhs, g * LANES, &mut scratch, &mut out);
+            finite &= solve_columns(&f, &t, rhs, g * LANES, scratch, &mut out);
         }
-    }
+        finite
+    };
+    let width = LANES * ld;
+    let finite_blocks = if n >= PARALLEL_FROM && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        // Blocks are independent (each reads the factorization and the derivative terms and
+        // writes its own columns): spread over the threads, each with its own scratch.
+        left.par_chunks_mut(width)
+            .zip(right.par_chunks_mut(width))
+            .zip(bs.par_chunks_mut(width))
+            .enumerate()
+            .map_init(|| Scratch::new(n), block)
+            .reduce(|| true, |x, y| x & y)
+    } else {
+        let blocks = left.chunks_mut(width).zip(right.chunks_mut(width)).zip(bs.chunks_mut(width));
+        blocks.enumerate().fold(true, |ok, item| ok & block(&mut scratch, item))
+    };
+    let finite = finite_blocks && qdd.iter().all(|v| v.is_finite());
     Ok(Some((qdd, finite)))
 }

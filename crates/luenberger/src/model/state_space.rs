@@ -84,7 +84,11 @@ fn check_abcd(
     validate::non_empty("C", c)?;
     validate::dims("C", c, None, Some(n), "columns = states of A")?;
     validate::finite("C", c)?;
-    let d = d.unwrap_or_else(|| DMatrix::zeros(c.nrows(), b.ncols()));
+    let Some(d) = d else {
+        // Zeros need no check; allocated zeroed (calloc), so a large D costs no pass over it.
+        let (p, m) = (c.nrows(), b.ncols());
+        return Ok(DMatrix::from_vec(p, m, vec![0.0; p * m]));
+    };
     validate::dims("D", &d, Some(c.nrows()), Some(b.ncols()), "rows of C x columns of B")?;
     validate::finite("D", &d)?;
     Ok(d)
