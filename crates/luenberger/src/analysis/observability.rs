@@ -906,13 +906,7 @@ fn analyze_pair(
     let lost = modes.iter().filter(|m| m.verdict == ModeVerdict::Lost).count();
     // PBH compares the size of C with that of λI − A; the staircase decides scale-free.
     // A ratio that underflows to 0 or overflows (entries near the ends of f64) is as far out.
-    let output_scale = {
-        let (fc, fa) = (linalg::frobenius(c.iter()), linalg::frobenius(a.iter()));
-        let ratio = fc / fa;
-        let comparable =
-            ratio.is_finite() && ratio > 0.0 && ratio.log2().abs() <= f64::from(PBH_SCALE_EXPONENT);
-        (fc > 0.0 && fa > 0.0 && !comparable).then_some(ratio)
-    };
+    let output_scale = norm_ratio(c, a).filter(|r| r.log2().abs() > f64::from(PBH_SCALE_EXPONENT));
     // A PBH singular value at an eigenvalue bounds the distance to a pair that loses the
     // property, so a mode PBH marks lost is a certificate; the staircase's rank decisions are
     // not: a hidden mode larger than the visible part's chain is amplified at every step (by
@@ -1344,6 +1338,25 @@ mod constant_tests {
     fn the_default_relative_tolerance_is_the_square_root_of_eps() {
         assert_eq!(super::DEFAULT_RELATIVE_TOLERANCE, f64::EPSILON.sqrt());
     }
+
+    /// The PBH-to-staircase scale ratio is a positive finite number at both ends of f64: entries
+    /// of f64::MAX (whose norm overflows), a ratio below the smallest normal and one above the
+    /// largest double, so the warning's JSON always has a number (inf and NaN would be null).
+    #[test]
+    fn the_norm_ratio_is_finite_at_the_ends_of_f64() {
+        use nalgebra::DMatrix;
+        let big = DMatrix::from_element(3, 3, f64::MAX);
+        let one = DMatrix::from_element(1, 3, 1.0);
+        let r = super::norm_ratio(&big, &big).unwrap();
+        assert!((r - 1.0).abs() < 1e-15, "{r}");
+        assert_eq!(super::norm_ratio(&DMatrix::from_element(1, 3, 1e-300), &big), Some(f64::MIN_POSITIVE));
+        assert_eq!(super::norm_ratio(&big, &DMatrix::from_element(3, 3, 1e-300)), Some(f64::MAX));
+        let r = super::norm_ratio(&one, &DMatrix::from_element(3, 3, 1e200)).unwrap();
+        assert!((r / (3f64.sqrt() / 3e200) - 1.0).abs() < 1e-14, "{r:e}");
+        let tiny = DMatrix::from_element(3, 3, f64::from_bits(1));
+        assert!((super::norm_ratio(&tiny, &tiny).unwrap() - 1.0).abs() < 1e-15);
+        assert_eq!(super::norm_ratio(&DMatrix::zeros(1, 3), &big), None);
+    }
 }
 
 #[cfg(test)]
@@ -1420,4 +1433,27 @@ mod parallel_tests {
         let bits = |m: &[ModeReport]| m.iter().map(|m| m.sigma_min.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&r.modes), bits(&alone));
     }
+}
+
+/// `‖C‖_F / ‖A‖_F` for finite matrices, `None` when either is zero. Each norm is taken as a
+/// mantissa and a power of two (entries near `f64::MAX` have a norm beyond f64, and squares of
+/// `1e-200` underflow), and the ratio is clamped to `[f64::MIN_POSITIVE, f64::MAX]`: a ratio beyond
+/// the range of f64 (entries `1e-300` against `1e300`) is reported as the nearest finite value, so
+/// the warning that carries it always has a number, in JSON too.
+fn norm_ratio(c: &DMatrix<f64>, a: &DMatrix<f64>) -> Option<f64> {
+    // (‖m‖_F · 2^-e, e) with 2^e ≤ max |m_ij| < 2^(e+1).
+    let split = |m: &DMatrix<f64>| -> Option<(f64, i32)> {
+        let max_abs = m.iter().fold(0.0_f64, |acc, x| acc.max(x.abs()));
+        if max_abs == 0.0 || !max_abs.is_finite() {
+            return None;
+        }
+        let e = max_abs.log2().floor() as i32;
+        // Two factors: 2^-e alone is not representable for the subnormal exponents.
+        let (s1, s2) = (2f64.powi(-e / 2), 2f64.powi(-e + e / 2));
+        Some((m.iter().map(|x| (x * s1 * s2) * (x * s1 * s2)).sum::<f64>().sqrt(), e))
+    };
+    let ((nc, ec), (na, ea)) = (split(c)?, split(a)?);
+    let d = ec - ea;
+    let ratio = nc / na * 2f64.powi(d / 2) * 2f64.powi(d - d / 2);
+    Some(ratio.clamp(f64::MIN_POSITIVE, f64::MAX))
 }

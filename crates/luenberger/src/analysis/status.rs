@@ -61,7 +61,9 @@ pub enum AnalysisWarning {
         /// `‖C‖_F / ‖A‖_F` (observability form, after balancing) when it is beyond
         /// `2^±PBH_SCALE_EXPONENT` ([`crate::analysis::PBH_SCALE_EXPONENT`]): the PBH singular
         /// values of `[λI − A; C]` then depend on the units of the output, the staircase (decided
-        /// on the pair scaled to unit size) does not. `None` otherwise.
+        /// on the pair scaled to unit size) does not. `None` otherwise. Always a positive finite
+        /// number: a ratio beyond the range of f64 is clamped to `f64::MIN_POSITIVE` or
+        /// `f64::MAX`.
         #[serde(default)]
         output_scale: Option<f64>,
     },
