@@ -65,14 +65,18 @@ fn prepared<T: ComplexField<RealField = f64>>(m: DMatrix<T>, s: f64, max_abs: f6
 }
 
 /// Fails with [`Error::NonFiniteIntermediate`] unless every entry is finite; returns the largest
-/// entry magnitude.
+/// entry magnitude, measured as `max(|re|, |im|)`: the modulus of a finite complex entry can
+/// overflow (`1.8e308 − 1.5e306 i`, found by the `observer_gain` fuzz target), and an infinite
+/// "largest entry" would skip the scaling and hand nalgebra's SVD a matrix whose norms overflow
+/// (it then panics on a NaN singular value). Within a factor `√2` of the modulus, which is all
+/// the power-of-two scaling needs.
 fn finite_max_abs<T: ComplexField<RealField = f64>>(stage: &'static str, m: &DMatrix<T>) -> Result<f64> {
     let mut max_abs = 0.0_f64;
     for x in m.iter() {
         if !x.clone().is_finite() {
             return Err(Error::NonFiniteIntermediate { stage });
         }
-        max_abs = max_abs.max(x.clone().abs());
+        max_abs = max_abs.max(x.clone().real().abs()).max(x.clone().imaginary().abs());
     }
     Ok(max_abs)
 }
@@ -585,6 +589,23 @@ mod tests {
         ev.sort_by(|x, y| x.im.total_cmp(&y.im));
         assert!((ev[0] - Complex::new(0.0, -2.0)).norm() < 1e-14);
         assert!((ev[1] - Complex::new(0.0, 2.0)).norm() < 1e-14);
+    }
+
+    /// A finite complex entry whose modulus overflows (the `observer_gain` fuzz target's
+    /// `1.8e308 − 1.5e306 i` in an SVD null space) is scaled like any other large entry: nalgebra
+    /// panicked on a NaN singular value; now the SVD runs scaled, and its largest singular value
+    /// (that modulus, beyond f64) is a typed error. Entries just inside the range decompose.
+    #[test]
+    fn an_entry_whose_modulus_overflows_is_scaled_before_the_svd() {
+        let at = |z: Complex<f64>| {
+            DMatrix::from_fn(3, 3, |i, j| if (i, j) == (0, 0) { z } else { Complex::new(0.0, 0.0) })
+        };
+        let big = Complex::new(f64::MAX, -1.4971507536783615e306);
+        assert!(big.norm().is_infinite());
+        assert!(matches!(svd("test", at(big), false, true), Err(Error::NonFiniteIntermediate { .. })));
+        let near = Complex::new(f64::MAX / 2.0, -f64::MAX / 2.0);
+        let s = svd("test", at(near), false, true).unwrap().singular_values;
+        assert!((s.max() / near.norm() - 1.0).abs() < 1e-14, "{s:?}");
     }
 
     #[test]
