@@ -306,11 +306,21 @@ fn run_language(lang: &str, dir: &Path, s: &Spec) -> String {
                 .unwrap();
             std::fs::copy(dir.join(format!("{n}_selftest.rs")), src.join("main.rs")).unwrap();
             let runtime = repo().join("crates/luenberger-runtime").canonicalize().unwrap();
+            // One package name per case: the cases share the target directory (the runtime is
+            // built once), and with one name a case running in parallel could rebuild the binary
+            // between another's build and its run, which then ran the wrong self-test.
+            // The output directory is `luenberger-generate-<pid>-<case>`: keep the case only.
+            let dir_name = dir.parent().and_then(|d| d.file_name()).map(|f| f.to_string_lossy().into_owned());
+            let dir_name = dir_name.unwrap_or_default();
+            let case = dir_name.splitn(4, '-').nth(3).unwrap_or("case");
+            let case = case.replace(|c: char| !c.is_ascii_alphanumeric(), "_");
+            let package = format!("selftest_{case}");
             std::fs::write(
                 dir.join("crate/Cargo.toml"),
                 format!(
-                    "[package]\nname = \"selftest\"\nversion = \"0.0.0\"\nedition = \"2021\"\n\n[dependencies]\n\
+                    "[package]\nname = \"{}\"\nversion = \"0.0.0\"\nedition = \"2021\"\n\n[dependencies]\n\
                      luenberger-runtime = {{ path = {:?} }}\n\n[workspace]\n",
+                    package,
                     runtime.display().to_string()
                 ),
             )
