@@ -130,6 +130,31 @@ fn kalman_matrices_above_the_size_limit_are_refused_before_allocating() {
     assert!(matches!(e, Error::TooLarge { unit: "states", .. }), "{e}");
 }
 
+/// A model given without `D` whose implied zero `D` dwarfs everything given (one state, 10⁵
+/// inputs and 10⁵ outputs: a 10¹⁰-entry, 80 GB `D`) is refused before allocating, in both
+/// domains; the Panda-sized and 1000-link models stay far inside the limit.
+#[test]
+fn an_implied_zero_d_far_larger_than_the_model_is_refused() {
+    use luenberger::model::{IMPLIED_D_FACTOR, MIN_IMPLIED_D_LIMIT};
+    let (a, b, c) = (
+        DMatrix::from_element(1, 1, -1.0),
+        DMatrix::from_element(1, 100_000, 1.0),
+        DMatrix::from_element(100_000, 1, 1.0),
+    );
+    let e = ContinuousStateSpace::new(a.clone(), b.clone(), c.clone(), None).unwrap_err();
+    match e {
+        Error::TooLarge { size, limit, unit: "matrix entries", .. } => {
+            assert_eq!(size, 10_000_000_000);
+            assert_eq!(limit, MIN_IMPLIED_D_LIMIT as u128);
+        }
+        e => panic!("expected TooLarge, got {e}"),
+    }
+    assert!(matches!(DiscreteStateSpace::new(a, b, c, None, 0.01), Err(Error::TooLarge { .. })));
+    // A square 2000-state model with 1000 inputs and outputs: D is 10⁶ entries, allowed.
+    let limit = MIN_IMPLIED_D_LIMIT.max(IMPLIED_D_FACTOR * (2000 * 2000 + 2 * 2000 * 1000));
+    assert!(1000 * 1000 <= limit);
+}
+
 #[test]
 fn non_finite_results_are_errors() {
     // ctrb with entries near 1e200 overflows: an error naming the matrix, not a matrix of inf.

@@ -70,6 +70,13 @@ impl OperatingPoint {
 }
 
 /// Shapes and finiteness of (A, B, C, D); returns D (zeros when not given).
+/// A model given without `D` gets a zero `D` of `outputs × inputs` entries, allowed up to
+/// `max(MIN_IMPLIED_D_LIMIT, IMPLIED_D_FACTOR × (entries of A, B and C))`: a `D` that many times
+/// larger than everything given is a malformed model, not a request for gigabytes of zeros.
+pub const MIN_IMPLIED_D_LIMIT: usize = 1 << 24;
+/// See [`MIN_IMPLIED_D_LIMIT`].
+pub const IMPLIED_D_FACTOR: usize = 16;
+
 fn check_abcd(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
@@ -87,6 +94,19 @@ fn check_abcd(
     let Some(d) = d else {
         // Zeros need no check; allocated zeroed (calloc), so a large D costs no pass over it.
         let (p, m) = (c.nrows(), b.ncols());
+        // p × m can be far larger than anything given (C of 10⁶ × 1 and B of 1 × 10⁶ ask for a
+        // 10¹² zero D): refused before allocating instead of aborting on the allocation.
+        let given = a.len() + b.len() + c.len();
+        let size = (p as u128) * (m as u128);
+        let limit = (MIN_IMPLIED_D_LIMIT as u128).max(IMPLIED_D_FACTOR as u128 * given as u128);
+        if size > limit {
+            return Err(Error::TooLarge {
+                what: "the zero D of a model given without D",
+                size,
+                limit,
+                unit: "matrix entries",
+            });
+        }
         return Ok(DMatrix::from_vec(p, m, vec![0.0; p * m]));
     };
     validate::dims("D", &d, Some(c.nrows()), Some(b.ncols()), "rows of C x columns of B")?;
