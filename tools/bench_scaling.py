@@ -9,7 +9,8 @@ and scipy's `place_poles` (YT) where they apply; for the analyses, SLICOT's stai
 analysis). The Rust side is the release-built example
 crates/luenberger/examples/scaling_timing.rs, one call per problem, wall and CPU time. scipy and
 SLICOT run with OPENBLAS_NUM_THREADS=1 (set below, before numpy is imported); the Rust PBH test
-evaluates the modes on rayon's threads (CPU time is reported too).
+evaluates the modes on rayon's threads, and from 96 joints the linearization runs its column
+blocks on them (CPU time is reported too).
 
 It also times the robot linearization of serial chains of 10 ... 1000 links (n = 2 x links
 states): luenberger-robot's `linearize` on a loaded model and the whole call from URDF text

@@ -2,7 +2,8 @@
 //! load alone, the linearization of a loaded model, and the whole call with the URDF parsed from
 //! text (parse, model, workspace, linearization); each as the best wall time of a number of runs
 //! and as the process CPU time per run over them (from `/proc/self/stat`, 10 ms ticks, so the
-//! loaded shared machine's other jobs do not count), then the log-log slopes of the CPU times
+//! loaded shared machine's other jobs do not count; from 96 joints `linearize` runs on rayon's
+//! threads, so its CPU time can exceed the wall time), then the log-log slopes of the CPU times
 //! between consecutive sizes. The chain is the one of `tools/bench_python.py`
 //! (axes alternating z and y, 0.1 m apart, 1 kg links, damping 0.1), at `q_i = 0.3 sin i`.
 //!
