@@ -1332,6 +1332,29 @@ pub fn uncontrollable_modes(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Vec<Co
     linalg::eigenvalues(&s.a.view((s.order, s.order), (n - s.order, n - s.order)).into_owned())
 }
 
+/// `‖C‖_F / ‖A‖_F` for finite matrices, `None` when either is zero. Each norm is taken as a
+/// mantissa and a power of two (entries near `f64::MAX` have a norm beyond f64, and squares of
+/// `1e-200` underflow), and the ratio is clamped to `[f64::MIN_POSITIVE, f64::MAX]`: a ratio beyond
+/// the range of f64 (entries `1e-300` against `1e300`) is reported as the nearest finite value, so
+/// the warning that carries it always has a number, in JSON too.
+fn norm_ratio(c: &DMatrix<f64>, a: &DMatrix<f64>) -> Option<f64> {
+    // (‖m‖_F · 2^-e, e) with 2^e ≤ max |m_ij| < 2^(e+1).
+    let split = |m: &DMatrix<f64>| -> Option<(f64, i32)> {
+        let max_abs = m.iter().fold(0.0_f64, |acc, x| acc.max(x.abs()));
+        if max_abs == 0.0 || !max_abs.is_finite() {
+            return None;
+        }
+        let e = max_abs.log2().floor() as i32;
+        // Two factors: 2^-e alone is not representable for the subnormal exponents.
+        let (s1, s2) = (2f64.powi(-e / 2), 2f64.powi(-e + e / 2));
+        Some((m.iter().map(|x| (x * s1 * s2) * (x * s1 * s2)).sum::<f64>().sqrt(), e))
+    };
+    let ((nc, ec), (na, ea)) = (split(c)?, split(a)?);
+    let d = ec - ea;
+    let ratio = nc / na * 2f64.powi(d / 2) * 2f64.powi(d - d / 2);
+    Some(ratio.clamp(f64::MIN_POSITIVE, f64::MAX))
+}
+
 #[cfg(test)]
 mod constant_tests {
     #[test]
@@ -1433,27 +1456,4 @@ mod parallel_tests {
         let bits = |m: &[ModeReport]| m.iter().map(|m| m.sigma_min.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&r.modes), bits(&alone));
     }
-}
-
-/// `‖C‖_F / ‖A‖_F` for finite matrices, `None` when either is zero. Each norm is taken as a
-/// mantissa and a power of two (entries near `f64::MAX` have a norm beyond f64, and squares of
-/// `1e-200` underflow), and the ratio is clamped to `[f64::MIN_POSITIVE, f64::MAX]`: a ratio beyond
-/// the range of f64 (entries `1e-300` against `1e300`) is reported as the nearest finite value, so
-/// the warning that carries it always has a number, in JSON too.
-fn norm_ratio(c: &DMatrix<f64>, a: &DMatrix<f64>) -> Option<f64> {
-    // (‖m‖_F · 2^-e, e) with 2^e ≤ max |m_ij| < 2^(e+1).
-    let split = |m: &DMatrix<f64>| -> Option<(f64, i32)> {
-        let max_abs = m.iter().fold(0.0_f64, |acc, x| acc.max(x.abs()));
-        if max_abs == 0.0 || !max_abs.is_finite() {
-            return None;
-        }
-        let e = max_abs.log2().floor() as i32;
-        // Two factors: 2^-e alone is not representable for the subnormal exponents.
-        let (s1, s2) = (2f64.powi(-e / 2), 2f64.powi(-e + e / 2));
-        Some((m.iter().map(|x| (x * s1 * s2) * (x * s1 * s2)).sum::<f64>().sqrt(), e))
-    };
-    let ((nc, ec), (na, ea)) = (split(c)?, split(a)?);
-    let d = ec - ea;
-    let ratio = nc / na * 2f64.powi(d / 2) * 2f64.powi(d - d / 2);
-    Some(ratio.clamp(f64::MIN_POSITIVE, f64::MAX))
 }
