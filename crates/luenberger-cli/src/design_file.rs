@@ -876,3 +876,47 @@ fn locate(text: &str, section: &str, key: &str) -> Option<usize> {
     };
     text.lines().enumerate().skip(start).find(|(_, l)| l.contains(&quoted)).map(|(i, _)| i + 1)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Numbers that serde_json's default (approximate) float parser reads one ulp off; found by a
+    /// sweep of shortest-representation decimals, as Python's `json.dumps` writes them.
+    const HARD: [&str; 6] = [
+        "3.9040826882311124",
+        "3.8884273924873196",
+        "3.8847604676587597",
+        "5.3341468365222156",
+        "3.9383480866340004",
+        "5.4375025926749718e-33",
+    ];
+
+    fn matrices(file: &DesignFile) -> &MatricesSpec {
+        match &file.model {
+            ModelSpec::Matrices(m) => m,
+            _ => panic!("not a matrices model"),
+        }
+    }
+
+    #[test]
+    fn json_and_toml_design_files_keep_every_number_exactly() {
+        let row = HARD.join(", ");
+        let json = format!(
+            r#"{{"model": {{"kind": "matrices", "domain": "discrete", "ts": 0.1,
+                "A": [[{row}]], "B": [[{row}]], "C": [[{row}]]}}}}"#
+        );
+        let toml = format!(
+            "[model]\nkind = \"matrices\"\ndomain = \"discrete\"\nts = 0.1\nA = [[{row}]]\nB = [[{row}]]\nC = [[{row}]]\n"
+        );
+        let want: Vec<u64> = HARD.iter().map(|t| t.parse::<f64>().unwrap().to_bits()).collect();
+        for (name, text) in [("d.json", json), ("d.toml", toml)] {
+            let file = parse(Path::new(name), &text).unwrap();
+            let m = matrices(&file);
+            for rows in [&m.a, &m.b, &m.c] {
+                let got: Vec<u64> = rows[0].iter().map(|v| v.to_bits()).collect();
+                assert_eq!(got, want, "{name}: a number was not read exactly");
+            }
+        }
+    }
+}
