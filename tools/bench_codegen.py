@@ -37,6 +37,10 @@ Runs are short and many (default 20 000 periods, best of 50) so that the best ru
 scheduler left alone on a shared machine, and the variants of a design are run in turn, ROUNDS
 times (default 5), keeping each one's best: on a loaded machine the load drifts within seconds,
 and interleaving puts every variant through the same spells of it before they are compared.
+The VM this was written on also runs in two speed spells, seconds long, about 1.5x apart; a
+variant that missed the fast one in every round shows a ratio that is only the machine's. So a
+second table gives, per cell, the median over the rounds of the ratio of that round's C or C++
+best to the same round's Rust best (one round takes well under a second per design).
 
 Run:  python3 tools/bench_codegen.py [--steps N] [--repeat R] [--rounds K] [--cc CC] [--cxx CXX]
 """
@@ -47,6 +51,7 @@ import os
 import pathlib
 import platform
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -257,6 +262,7 @@ def main():
             def keep(key, ns):
                 row[key] = min(row.get(key, float("inf")), ns)
 
+            same_round = {f"{lang}_{tag}": [] for tag, _ in PROFILES for lang in ("c", "cpp")}
             for _ in range(args.rounds):
                 rust = json.loads(run([str(timer), str(spec_path), "--steps", str(args.steps),
                                        "--repeat", str(args.repeat)]))
@@ -271,10 +277,12 @@ def main():
                     for lang in ("c", "cpp"):
                         ns, acc = run([str(out / lang / f"bench_{tag}"), str(args.steps), str(args.repeat)]).split()
                         keep(f"{lang}_{tag}_ns", float(ns))
+                        same_round[f"{lang}_{tag}"].append(float(ns) / rust[f"fixed_{kind}_ns"])
                         sums[f"{lang}_{tag}"] = float(acc)
             for tag, _ in PROFILES:
                 for lang in ("c", "cpp"):
                     row[f"{lang}_{tag}_over_rust"] = row[f"{lang}_{tag}_ns"] / row["rust_fixed_ns"]
+                    row[f"{lang}_{tag}_over_rust_median"] = statistics.median(same_round[f"{lang}_{tag}"])
                     row[f"{lang}_{tag}_over_rust_mem"] = row[f"{lang}_{tag}_ns"] / row["rust_mem_ns"]
             ref = sums["rust"]
             row["checksums_agree"] = all(abs(v - ref) <= CHECKSUM_RTOL * max(abs(ref), 1.0) for v in sums.values())
@@ -296,6 +304,12 @@ def main():
         print(f"{r['design']:30} {r['step']:16} {r['rust_fixed_ns']:7.1f} {r['rust_mem_ns']:7.1f} {r['rust_dyn_ns']:7.1f} "
               + " ".join(f"{c:>18}" for c in cells)
               + f"  {'agree' if r['checksums_agree'] else 'DIFFER'}")
+    print("median over the rounds of the same-round ratio to the in-loop Rust step (each round's C or C++")
+    print("best against the same round's Rust best, so both ran in the same spell of the machine):")
+    print(f"{'design':30} " + " ".join(f"{c:>8}" for c in cols))
+    for r in results:
+        print(f"{r['design']:30} " + " ".join(f"{r[f'{lang}_{tag}_over_rust_median']:8.2f}"
+                                              for tag, _ in PROFILES for lang in ("c", "cpp")))
     print(json.dumps(results))
     if not all(r["checksums_agree"] for r in results):
         sys.exit("checksums differ between languages")
