@@ -40,7 +40,7 @@ and interleaving puts every variant through the same spells of it before they ar
 The VM this was written on also runs in two speed spells, seconds long, about 1.5x apart; a
 variant that missed the fast one in every round shows a ratio that is only the machine's. So a
 second table gives, per cell, the median over the rounds of the ratio of that round's C or C++
-best to the same round's Rust best (one round takes well under a second per design).
+best to the same round's Rust best (one round of one design takes about two seconds here).
 
 Run:  python3 tools/bench_codegen.py [--steps N] [--repeat R] [--rounds K] [--cc CC] [--cxx CXX]
 """

@@ -212,11 +212,11 @@ struct Terms<'a> {
     viscous: &'a [f64],
 }
 
-/// Scratch of [`solve_columns`]: per joint the lanes of `w` (backward), `a` (forward) and of the
-/// right-hand side as the backward pass leaves it.
 /// One block's columns of `∂q̈/∂q` and `∂q̈/∂q̇` (in `A`) and of `M⁻¹` (in `B`), with its index.
 type BlockColumns<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]));
 
+/// Scratch of [`solve_columns`]: per joint the lanes of `w` (backward), `a` (forward) and of the
+/// right-hand side as the backward pass leaves it.
 struct Scratch {
     w: Vec<LaneVector>,
     a: Vec<LaneVector>,

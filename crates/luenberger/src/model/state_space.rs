@@ -69,7 +69,6 @@ impl OperatingPoint {
     }
 }
 
-/// Shapes and finiteness of (A, B, C, D); returns D (zeros when not given).
 /// A model given without `D` gets a zero `D` of `outputs × inputs` entries, allowed up to
 /// `max(MIN_IMPLIED_D_LIMIT, IMPLIED_D_FACTOR × (entries of A, B and C))`: a `D` that many times
 /// larger than everything given is a malformed model, not a request for gigabytes of zeros.
@@ -77,6 +76,8 @@ pub const MIN_IMPLIED_D_LIMIT: usize = 1 << 24;
 /// See [`MIN_IMPLIED_D_LIMIT`].
 pub const IMPLIED_D_FACTOR: usize = 16;
 
+/// Shapes and finiteness of (A, B, C, D); returns D (zeros when not given, within the limit
+/// above).
 fn check_abcd(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
